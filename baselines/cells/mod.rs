@@ -1,0 +1,1 @@
+//! Baseline: certified cell decomposition (METHOD.md section 5). Being written.

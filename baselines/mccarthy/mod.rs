@@ -1,0 +1,1 @@
+//! Baseline: McCarthy-style sampled alpha shape (METHOD.md section 4). Being written.

@@ -1,0 +1,120 @@
+//! Ball-model signed distance through an R-tree of obstacle disc centres.
+
+use crate::geometry::{Disc, Pose, P2};
+use crate::scene::Scene;
+use rstar::primitives::GeomWithData;
+use rstar::RTree;
+
+type Entry = GeomWithData<[f64; 2], usize>;
+
+/// Obstacle discs indexed by centre, with the object's discs in the object frame.
+pub struct BallModel {
+    obstacles: Vec<Disc>,
+    tree: RTree<Entry>,
+    max_obstacle_r: f64,
+    object: Vec<Disc>,
+}
+
+impl BallModel {
+    pub fn new(scene: &Scene) -> Self {
+        Self::from_discs(scene.obstacles.discs.clone(), scene.object.discs.clone())
+    }
+
+    pub fn from_discs(obstacles: Vec<Disc>, object: Vec<Disc>) -> Self {
+        let entries: Vec<Entry> = obstacles
+            .iter()
+            .enumerate()
+            .map(|(i, d)| GeomWithData::new([d.x, d.y], i))
+            .collect();
+        let max_obstacle_r = obstacles.iter().map(|d| d.r).fold(0.0, f64::max);
+        BallModel {
+            tree: RTree::bulk_load(entries),
+            obstacles,
+            max_obstacle_r,
+            object,
+        }
+    }
+
+    pub fn obstacles(&self) -> &[Disc] {
+        &self.obstacles
+    }
+
+    pub fn object(&self) -> &[Disc] {
+        &self.object
+    }
+
+    /// Signed distance of one workspace disc (centre `c`, radius `r`) to the obstacles:
+    /// `min_j |c - X_j| - r - R_j`; `+inf` without obstacles.
+    pub fn disc_signed_distance(&self, c: &P2, r: f64) -> f64 {
+        let mut best = f64::INFINITY;
+        for e in self.tree.nearest_neighbor_iter(&[c.x, c.y]) {
+            let d = self.obstacles[e.data];
+            let dc = ((d.x - c.x).powi(2) + (d.y - c.y).powi(2)).sqrt();
+            // Every later entry has a centre at least `dc` away.
+            if dc - r - self.max_obstacle_r >= best {
+                break;
+            }
+            best = best.min(dc - r - d.r);
+        }
+        best
+    }
+
+    /// Signed distance of the object at `pose`: positive separation, negative penetration.
+    pub fn signed_distance(&self, pose: &Pose) -> f64 {
+        self.object
+            .iter()
+            .map(|d| self.disc_signed_distance(&pose.apply(&d.center()), d.r))
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Collision means interiors overlap: some pair closer than the sum of radii.
+    pub fn in_collision(&self, pose: &Pose) -> bool {
+        self.signed_distance(pose) < 0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn brute(obst: &[Disc], obj: &[Disc], pose: &Pose) -> f64 {
+        let mut best = f64::INFINITY;
+        for o in obj {
+            let c = pose.apply(&o.center());
+            for d in obst {
+                best = best.min((c - d.center()).norm() - o.r - d.r);
+            }
+        }
+        best
+    }
+
+    #[test]
+    fn empty_obstacles_are_infinitely_far() {
+        let m = BallModel::from_discs(vec![], vec![Disc::new(0.0, 0.0, 1.0)]);
+        assert_eq!(m.signed_distance(&Pose::new(0.0, 0.0, 0.0)), f64::INFINITY);
+    }
+
+    #[test]
+    fn matches_brute_force_with_unequal_radii() {
+        let mut s = 99u64;
+        let mut rnd = || {
+            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((s >> 11) as f64) / ((1u64 << 53) as f64)
+        };
+        let obst: Vec<Disc> = (0..200)
+            .map(|_| Disc::new(rnd() * 100.0, rnd() * 100.0, 0.5 + rnd() * 6.0))
+            .collect();
+        let obj = vec![
+            Disc::new(-3.0, 0.0, 1.0),
+            Disc::new(0.0, 0.0, 1.5),
+            Disc::new(3.0, 0.5, 1.0),
+        ];
+        let m = BallModel::from_discs(obst.clone(), obj.clone());
+        for _ in 0..300 {
+            let p = Pose::new(rnd() * 110.0 - 5.0, rnd() * 110.0 - 5.0, rnd() * 7.0);
+            let a = m.signed_distance(&p);
+            let b = brute(&obst, &obj, &p);
+            assert!((a - b).abs() < 1e-12, "{a} vs {b}");
+        }
+    }
+}

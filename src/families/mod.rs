@@ -1,0 +1,190 @@
+//! Generated scene families and the `SCENE` argument (`family[:key=value,...]` or a file).
+//!
+//! Every family is seeded and deterministic; every parameter has a documented default, listed
+//! by `cagebench scenes`.
+
+use crate::error::{Error, Result};
+use crate::scene::Scene;
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// Documentation of one family parameter.
+#[derive(Clone, Debug, Serialize)]
+pub struct FamilyParam {
+    pub key: &'static str,
+    pub default: String,
+    pub doc: &'static str,
+}
+
+/// A generated scene family.
+pub trait Family: Send + Sync {
+    fn name(&self) -> &'static str;
+    fn description(&self) -> &'static str;
+    fn parameters(&self) -> Vec<FamilyParam>;
+    /// Builds the scene. `params` holds every key of [`Family::parameters`], defaults filled in.
+    fn build(&self, params: &FamilyParams) -> Result<Scene>;
+}
+
+/// Parameters of a family instance, defaults filled in, with typed access whose errors name
+/// the scene spec, key and value.
+#[derive(Clone, Debug)]
+pub struct FamilyParams {
+    pub spec: String,
+    pub values: BTreeMap<String, String>,
+}
+
+impl FamilyParams {
+    fn bad(&self, key: &str, reason: impl Into<String>) -> Error {
+        Error::BadParameter {
+            spec: self.spec.clone(),
+            key: key.to_string(),
+            value: self.values.get(key).cloned().unwrap_or_default(),
+            reason: reason.into(),
+        }
+    }
+    fn raw(&self, key: &str) -> Result<&str> {
+        self.values
+            .get(key)
+            .map(|s| s.as_str())
+            .ok_or_else(|| self.bad(key, "missing (family bug: no default)"))
+    }
+    pub fn f64(&self, key: &str) -> Result<f64> {
+        match self.raw(key)?.trim().parse::<f64>() {
+            Ok(x) if x.is_finite() => Ok(x),
+            _ => Err(self.bad(key, "expected a finite number")),
+        }
+    }
+    pub fn positive(&self, key: &str) -> Result<f64> {
+        let x = self.f64(key)?;
+        if x > 0.0 {
+            Ok(x)
+        } else {
+            Err(self.bad(key, "must be positive"))
+        }
+    }
+    pub fn usize(&self, key: &str) -> Result<usize> {
+        self.raw(key)?
+            .trim()
+            .parse::<usize>()
+            .map_err(|_| self.bad(key, "expected a non-negative integer"))
+    }
+    pub fn u64(&self, key: &str) -> Result<u64> {
+        self.raw(key)?
+            .trim()
+            .parse::<u64>()
+            .map_err(|_| self.bad(key, "expected a non-negative integer"))
+    }
+    pub fn string(&self, key: &str) -> Result<String> {
+        Ok(self.raw(key)?.trim().to_string())
+    }
+    /// An error for a value that parsed but is out of range for the family.
+    pub fn reject(&self, key: &str, reason: impl Into<String>) -> Error {
+        self.bad(key, reason)
+    }
+}
+
+/// Every registered family.
+pub fn families() -> Vec<Box<dyn Family>> {
+    vec![]
+}
+
+pub fn family(name: &str) -> Result<Box<dyn Family>> {
+    let all = families();
+    let known: Vec<&str> = all.iter().map(|f| f.name()).collect();
+    let known = known.join(", ");
+    families()
+        .into_iter()
+        .find(|f| f.name() == name)
+        .ok_or_else(|| Error::UnknownFamily {
+            name: name.to_string(),
+            known,
+        })
+}
+
+/// Splits `family:key=value,key=value` into the family name and its given parameters.
+pub fn parse_spec(spec: &str) -> Result<(String, BTreeMap<String, String>)> {
+    let (name, rest) = match spec.split_once(':') {
+        Some((n, r)) => (n.trim(), r),
+        None => (spec.trim(), ""),
+    };
+    let mut given = BTreeMap::new();
+    for part in rest.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        let (k, v) = part.split_once('=').ok_or_else(|| Error::BadParameter {
+            spec: spec.to_string(),
+            key: part.to_string(),
+            value: String::new(),
+            reason: "expected key=value".to_string(),
+        })?;
+        if given.insert(k.trim().to_string(), v.trim().to_string()).is_some() {
+            return Err(Error::BadParameter {
+                spec: spec.to_string(),
+                key: k.trim().to_string(),
+                value: v.trim().to_string(),
+                reason: "given twice".to_string(),
+            });
+        }
+    }
+    Ok((name.to_string(), given))
+}
+
+/// Builds a family scene from its spec, checking the keys and filling in defaults.
+pub fn build_family(spec: &str) -> Result<Scene> {
+    let (name, given) = parse_spec(spec)?;
+    let fam = family(&name)?;
+    let docs = fam.parameters();
+    let mut values: BTreeMap<String, String> = docs
+        .iter()
+        .map(|p| (p.key.to_string(), p.default.clone()))
+        .collect();
+    for (k, v) in given {
+        if !values.contains_key(&k) {
+            let keys: Vec<&str> = docs.iter().map(|p| p.key).collect();
+            return Err(Error::BadParameter {
+                spec: spec.to_string(),
+                key: k,
+                value: v,
+                reason: format!("unknown key for family `{name}` (known: {})", keys.join(", ")),
+            });
+        }
+        values.insert(k, v);
+    }
+    fam.build(&FamilyParams {
+        spec: spec.to_string(),
+        values,
+    })
+}
+
+/// Resolves a `SCENE` argument: a path to a `.toml` (or other scene file), else a family spec.
+pub fn load_scene(spec: &str) -> Result<Scene> {
+    let path = std::path::Path::new(spec);
+    let looks_like_file = spec.ends_with(".toml") || path.is_file();
+    if looks_like_file {
+        return crate::scene::load_scene_file(path);
+    }
+    build_family(spec)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn spec_parsing() {
+        let (n, g) = parse_spec("ring:gaps=2, gap=1.5,seed=3").unwrap();
+        assert_eq!(n, "ring");
+        assert_eq!(g["gaps"], "2");
+        assert_eq!(g["gap"], "1.5");
+        assert_eq!(g["seed"], "3");
+        assert!(parse_spec("ring:gaps").is_err());
+        assert!(parse_spec("ring:a=1,a=2").is_err());
+        let (n, g) = parse_spec("paper").unwrap();
+        assert_eq!(n, "paper");
+        assert!(g.is_empty());
+    }
+
+    #[test]
+    fn unknown_family_is_named() {
+        let e = build_family("nosuch:a=1").unwrap_err().to_string();
+        assert!(e.contains("nosuch"), "{e}");
+    }
+}

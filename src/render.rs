@@ -1,0 +1,1 @@
+//! SVG figures of scenes and slices.

@@ -1,0 +1,347 @@
+//! The scene model: obstacles, object, cover settings, probes, designed truth and bounds.
+//!
+//! A [`Scene`] is always fully resolved: the ball model (obstacle discs in the workspace,
+//! object discs in the object frame with G at the origin) is computed when the scene is built,
+//! from explicit discs and from the inner covers of the polygons.
+
+mod file;
+
+pub use file::{load_scene_file, parse_scene_toml, SceneFile};
+
+use crate::cover::{inner_cover, CoverParameters};
+use crate::geometry::{smallest_enclosing_circle, Bounds, Disc, Polygon, Pose, P2};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// How the reference point G of the object is chosen.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ReferencePoint {
+    /// Centre of the smallest circle enclosing the object's disc centres (keeps `rho` small).
+    #[default]
+    Enclosing,
+    /// The object polygon's area centroid, as in the paper (falls back to the disc centres'
+    /// mean when the object has no polygon).
+    Centroid,
+}
+
+/// The rigid object, in its own frame with G at the origin.
+#[derive(Clone, Debug, Serialize)]
+pub struct Object {
+    /// Ball model of the object: discs lying inside the object.
+    pub discs: Vec<Disc>,
+    /// The real object, when known.
+    pub polygon: Option<Polygon>,
+    pub reference: ReferencePoint,
+    /// Where G sits in the coordinates the object was given in.
+    pub origin_in_input: [f64; 2],
+}
+
+impl Object {
+    /// Builds the object from discs and/or a polygon given in input coordinates. Discs are
+    /// added from the polygon's inner cover of radius `cover_r` when `cover_r` is given.
+    pub fn from_input(
+        discs: Vec<Disc>,
+        polygon: Option<Polygon>,
+        cover_r: Option<f64>,
+        reference: ReferencePoint,
+    ) -> Object {
+        let mut all = discs;
+        if let (Some(p), Some(r)) = (&polygon, cover_r) {
+            all.extend(inner_cover(p, &CoverParameters::new(r)).discs);
+        }
+        let g = match reference {
+            ReferencePoint::Enclosing => {
+                let pts: Vec<P2> = all.iter().map(|d| d.center()).collect();
+                smallest_enclosing_circle(&pts).0
+            }
+            ReferencePoint::Centroid => match &polygon {
+                Some(p) => p.centroid(),
+                None => {
+                    let k = all.len().max(1) as f64;
+                    P2::new(
+                        all.iter().map(|d| d.x).sum::<f64>() / k,
+                        all.iter().map(|d| d.y).sum::<f64>() / k,
+                    )
+                }
+            },
+        };
+        Object {
+            discs: all
+                .iter()
+                .map(|d| Disc::new(d.x - g.x, d.y - g.y, d.r))
+                .collect(),
+            polygon: polygon.map(|p| p.translated(-g.x, -g.y)),
+            reference,
+            origin_in_input: [g.x, g.y],
+        }
+    }
+
+    /// `rho = max_i |Y_i|`: how far a disc centre lies from G.
+    pub fn rho(&self) -> f64 {
+        self.discs
+            .iter()
+            .map(|d| (d.x * d.x + d.y * d.y).sqrt())
+            .fold(0.0, f64::max)
+    }
+
+    /// The paper's `diam`: the largest distance from G to any point of the object (its discs,
+    /// and its polygon where given).
+    pub fn diam(&self) -> f64 {
+        let discs = self
+            .discs
+            .iter()
+            .map(|d| (d.x * d.x + d.y * d.y).sqrt() + d.r)
+            .fold(0.0, f64::max);
+        let poly = self
+            .polygon
+            .as_ref()
+            .map(|p| p.vertices().iter().map(|v| v.coords.norm()).fold(0.0, f64::max))
+            .unwrap_or(0.0);
+        discs.max(poly)
+    }
+
+    /// Radius of the object about G (same as [`Object::diam`]).
+    pub fn radius(&self) -> f64 {
+        self.diam()
+    }
+
+    /// The smallest object disc radius `r`.
+    pub fn min_radius(&self) -> f64 {
+        self.discs
+            .iter()
+            .map(|d| d.r)
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Object discs placed at a pose, in the workspace.
+    pub fn discs_at(&self, pose: &Pose) -> Vec<Disc> {
+        self.discs
+            .iter()
+            .map(|d| {
+                let c = pose.apply(&d.center());
+                Disc::new(c.x, c.y, d.r)
+            })
+            .collect()
+    }
+}
+
+/// Obstacles: the real polygons and the ball model.
+#[derive(Clone, Debug, Serialize)]
+pub struct Obstacles {
+    pub polygons: Vec<Polygon>,
+    /// Discs given explicitly (part of the real geometry).
+    pub explicit_discs: Vec<Disc>,
+    /// The ball model: explicit discs plus the inner covers of the polygons.
+    pub discs: Vec<Disc>,
+    /// Cover discs per polygon, in order (the cover discs follow the explicit ones in `discs`).
+    pub cover_counts: Vec<usize>,
+}
+
+impl Obstacles {
+    /// Builds the ball model: explicit discs first, then each polygon's inner cover of radius `R`.
+    pub fn new(polygons: Vec<Polygon>, explicit_discs: Vec<Disc>, cover_radius: f64) -> Self {
+        Self::with_cover(
+            polygons,
+            explicit_discs,
+            &CoverParameters::new(cover_radius),
+        )
+    }
+
+    pub fn with_cover(
+        polygons: Vec<Polygon>,
+        explicit_discs: Vec<Disc>,
+        cover: &CoverParameters,
+    ) -> Self {
+        let mut discs = explicit_discs.clone();
+        let mut cover_counts = Vec::with_capacity(polygons.len());
+        for p in &polygons {
+            let c = inner_cover(p, cover);
+            cover_counts.push(c.disc_count());
+            discs.extend(c.discs);
+        }
+        Obstacles {
+            polygons,
+            explicit_discs,
+            discs,
+            cover_counts,
+        }
+    }
+
+    /// Bounding box of the real obstacles (polygons and explicit discs).
+    pub fn bounds(&self) -> Bounds {
+        let mut b = Bounds::empty();
+        for p in &self.polygons {
+            for v in p.vertices() {
+                b.include_point(v);
+            }
+        }
+        for d in &self.explicit_discs {
+            b.include_disc(d);
+        }
+        if b.is_empty() {
+            for d in &self.discs {
+                b.include_disc(d);
+            }
+        }
+        b
+    }
+}
+
+/// Cover settings of a scene.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CoverSettings {
+    /// Obstacle disc radius `R`.
+    pub obstacle_radius: f64,
+    /// Object disc radius `r` (for covering an object polygon).
+    pub object_radius: f64,
+}
+
+/// A named configuration of the object.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Probe {
+    pub name: String,
+    pub pose: Pose,
+    /// The designed region this probe lies in, if the scene's designer knows it.
+    pub region: Option<String>,
+}
+
+/// A designed region of the free space.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Region {
+    pub name: String,
+    /// `true`: the object cannot escape from this region (caged).
+    pub bounded: bool,
+}
+
+/// What the scene's designer knows, for the real geometry (the polygons, or the explicit discs
+/// where the scene has no polygons). Regions are the designed free-space regions; two regions
+/// are connected iff the `connected` pairs join them (transitively); regions not so joined are
+/// designed to be disconnected. Unbounded regions are all connected through infinity.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct DesignedTruth {
+    pub regions: Vec<Region>,
+    pub connected: Vec<[String; 2]>,
+}
+
+impl DesignedTruth {
+    /// Index of each region's class under the `connected` relation (unbounded regions join one
+    /// class with infinity).
+    pub fn classes(&self) -> BTreeMap<String, usize> {
+        let n = self.regions.len();
+        let mut parent: Vec<usize> = (0..=n).collect(); // n = infinity
+        fn find(p: &mut [usize], mut x: usize) -> usize {
+            while p[x] != x {
+                p[x] = p[p[x]];
+                x = p[x];
+            }
+            x
+        }
+        let index: BTreeMap<&str, usize> = self
+            .regions
+            .iter()
+            .enumerate()
+            .map(|(i, r)| (r.name.as_str(), i))
+            .collect();
+        for (i, r) in self.regions.iter().enumerate() {
+            if !r.bounded {
+                let (a, b) = (find(&mut parent, i), find(&mut parent, n));
+                parent[a] = b;
+            }
+        }
+        for [a, b] in &self.connected {
+            if let (Some(&i), Some(&j)) = (index.get(a.as_str()), index.get(b.as_str())) {
+                let (a, b) = (find(&mut parent, i), find(&mut parent, j));
+                parent[a] = b;
+            }
+        }
+        self.regions
+            .iter()
+            .enumerate()
+            .map(|(i, r)| (r.name.clone(), find(&mut parent, i)))
+            .collect()
+    }
+
+    /// Designed connectivity of two regions: `Some(true)` connected, `Some(false)` disconnected,
+    /// `None` when a region is unknown.
+    pub fn regions_connected(&self, a: &str, b: &str) -> Option<bool> {
+        let c = self.classes();
+        Some(c.get(a)? == c.get(b)?)
+    }
+
+    pub fn region(&self, name: &str) -> Option<&Region> {
+        self.regions.iter().find(|r| r.name == name)
+    }
+
+    /// Number of designed components (classes), counting the unbounded class once.
+    pub fn component_count(&self) -> usize {
+        let c = self.classes();
+        let set: std::collections::BTreeSet<usize> = c.values().copied().collect();
+        set.len()
+    }
+}
+
+/// Where a scene came from.
+#[derive(Clone, Debug, Serialize)]
+#[serde(tag = "kind", rename_all = "lowercase")]
+pub enum SceneSource {
+    Family {
+        family: String,
+        params: BTreeMap<String, String>,
+    },
+    File {
+        path: String,
+    },
+}
+
+/// A fully resolved scene.
+#[derive(Clone, Debug, Serialize)]
+pub struct Scene {
+    pub name: String,
+    pub source: SceneSource,
+    pub bounds: Bounds,
+    pub obstacles: Obstacles,
+    pub object: Object,
+    pub cover: CoverSettings,
+    pub probes: Vec<Probe>,
+    pub truth: DesignedTruth,
+    /// Non-fatal remarks found while building (e.g. a polygon too thin for the cover).
+    pub warnings: Vec<String>,
+}
+
+impl Scene {
+    /// A length scale for tolerances: the diagonal of the bounds grown by the object radius.
+    pub fn scale(&self) -> f64 {
+        self.bounds.grown(self.object.radius()).diagonal().max(1e-300)
+    }
+
+    /// The scene's geometric tolerance, `1e-9` times its scale (METHOD.md section 0).
+    pub fn tolerance(&self) -> f64 {
+        1e-9 * self.scale()
+    }
+
+    /// Whether the real geometry is polygons (else explicit discs are the real geometry).
+    pub fn has_polygons(&self) -> bool {
+        !self.obstacles.polygons.is_empty() || self.object.polygon.is_some()
+    }
+
+    pub fn probe(&self, name: &str) -> Option<&Probe> {
+        self.probes.iter().find(|p| p.name == name)
+    }
+
+    /// Warnings for polygons whose cover came out empty.
+    pub fn cover_warnings(obstacles: &Obstacles, cover_radius: f64) -> Vec<String> {
+        obstacles
+            .cover_counts
+            .iter()
+            .enumerate()
+            .filter(|(_, &c)| c == 0)
+            .map(|(i, _)| {
+                format!(
+                    "obstacle polygon {i} is thinner than 2R = {}: its cover is empty",
+                    2.0 * cover_radius
+                )
+            })
+            .collect()
+    }
+}

@@ -1,0 +1,1 @@
+//! The slice method (METHOD.md section 2). Being written.
