@@ -18,6 +18,7 @@ pub mod render;
 pub mod scene;
 pub mod slice;
 pub mod solve;
+pub mod summary;
 pub mod truth;
 
 pub use error::{Error, Result};

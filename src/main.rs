@@ -1,1 +1,323 @@
-fn main() {}
+//! The `cagebench` command line: a thin edge over the library.
+
+use anyhow::{bail, Context, Result};
+use cagebench::families::{families, load_scene};
+use cagebench::geometry::Pose;
+use cagebench::method::{cage_verdict, pair_verdict};
+use cagebench::solve::{method, methods, solve, SolveOptions};
+use cagebench::summary::SceneSummary;
+use clap::{Args, Parser, Subcommand};
+use std::collections::BTreeMap;
+use std::path::Path;
+
+#[derive(Parser)]
+#[command(
+    name = "cagebench",
+    version,
+    about = "Certified path non-existence and caging for a rigid object in the plane"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Args, Clone)]
+struct MethodArgs {
+    /// Proving method (see `cagebench methods`).
+    #[arg(long, default_value = "slice")]
+    method: String,
+    /// Slice method: `tight` (centred slices) or `paper` (the paper's slices).
+    #[arg(long)]
+    mode: Option<String>,
+    /// Slice method: eps as a fraction of the smallest object disc radius.
+    #[arg(long, conflicts_with = "slices")]
+    eps_frac: Option<String>,
+    /// Slice method: the number of slices (instead of --eps-frac).
+    #[arg(long)]
+    slices: Option<String>,
+    /// Method parameter KEY=VALUE (repeatable; see `cagebench methods`).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+    /// Threads the build may use.
+    #[arg(long, default_value_t = 1)]
+    threads: usize,
+}
+
+impl MethodArgs {
+    fn given(&self) -> Result<BTreeMap<String, String>> {
+        let mut g = BTreeMap::new();
+        for kv in &self.set {
+            let (k, v) = kv
+                .split_once('=')
+                .with_context(|| format!("--set `{kv}`: expected KEY=VALUE"))?;
+            g.insert(k.trim().to_string(), v.trim().to_string());
+        }
+        for (k, v) in [
+            ("mode", &self.mode),
+            ("eps_frac", &self.eps_frac),
+            ("slices", &self.slices),
+        ] {
+            if let Some(v) = v {
+                g.insert(k.to_string(), v.clone());
+            }
+        }
+        Ok(g)
+    }
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// List the scene families and their parameters with defaults.
+    Scenes {
+        #[arg(long)]
+        json: bool,
+    },
+    /// List the methods and their parameters with defaults.
+    Methods {
+        #[arg(long)]
+        json: bool,
+    },
+    /// Summarise a scene: disc counts, bounds, probes, designed truth.
+    Show {
+        /// `family[:key=value,...]` or a scene file.
+        scene: String,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Draw a scene as SVG (polygons, cover discs, the object at each probe).
+    Render {
+        scene: String,
+        #[arg(long)]
+        out: String,
+    },
+    /// Run a method on a scene and answer every probe and probe pair.
+    Solve {
+        scene: String,
+        #[command(flatten)]
+        method: MethodArgs,
+        /// Skip volume bounds.
+        #[arg(long)]
+        no_volumes: bool,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Ask one question: are two configurations disconnected, or is one caged?
+    Query {
+        scene: String,
+        #[arg(long, value_name = "X,Y,THETA", requires = "to", conflicts_with = "caged")]
+        from: Option<String>,
+        #[arg(long, value_name = "X,Y,THETA")]
+        to: Option<String>,
+        #[arg(long, value_name = "X,Y,THETA")]
+        caged: Option<String>,
+        #[command(flatten)]
+        method: MethodArgs,
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+fn parse_pose(s: &str, flag: &str) -> Result<Pose> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    if parts.len() != 3 {
+        bail!("{flag} `{s}`: expected x,y,theta");
+    }
+    let mut v = [0.0; 3];
+    for (k, p) in parts.iter().enumerate() {
+        v[k] = p
+            .parse::<f64>()
+            .ok()
+            .filter(|x| x.is_finite())
+            .with_context(|| format!("{flag} `{s}`: `{p}` is not a finite number"))?;
+    }
+    Ok(Pose::new(v[0], v[1], v[2]))
+}
+
+fn write_file(path: &str, text: &str) -> Result<()> {
+    if let Some(dir) = Path::new(path).parent() {
+        if !dir.as_os_str().is_empty() {
+            std::fs::create_dir_all(dir)
+                .with_context(|| format!("cannot create folder {}", dir.display()))?;
+        }
+    }
+    std::fs::write(path, text).with_context(|| format!("cannot write {path}"))
+}
+
+fn print_json<T: serde::Serialize>(v: &T) -> Result<()> {
+    println!("{}", serde_json::to_string_pretty(v)?);
+    Ok(())
+}
+
+fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Scenes { json } => {
+            let fams = families();
+            if json {
+                let v: Vec<serde_json::Value> = fams
+                    .iter()
+                    .map(|f| {
+                        serde_json::json!({
+                            "name": f.name(),
+                            "description": f.description(),
+                            "parameters": f.parameters(),
+                        })
+                    })
+                    .collect();
+                return print_json(&v);
+            }
+            for f in fams {
+                println!("{}: {}", f.name(), f.description());
+                for p in f.parameters() {
+                    println!("    {:<10} default {:<8} {}", p.key, p.default, p.doc);
+                }
+            }
+        }
+        Command::Methods { json } => {
+            let ms = methods();
+            if json {
+                let v: Vec<serde_json::Value> = ms
+                    .iter()
+                    .map(|m| {
+                        serde_json::json!({
+                            "name": m.name(),
+                            "description": m.description(),
+                            "parameters": m.parameters(),
+                        })
+                    })
+                    .collect();
+                return print_json(&v);
+            }
+            for m in ms {
+                println!("{}: {}", m.name(), m.description());
+                for p in m.parameters() {
+                    let d = p
+                        .default
+                        .map(|d| d.to_string())
+                        .unwrap_or_else(|| "(derived)".to_string());
+                    println!("    {:<12} default {:<10} {}", p.key, d, p.doc);
+                }
+            }
+        }
+        Command::Show { scene, json } => {
+            let s = load_scene(&scene)?;
+            let summary = SceneSummary::of(&s);
+            if json {
+                return print_json(&summary);
+            }
+            print!("{}", summary.to_text());
+        }
+        Command::Render { scene, out } => {
+            let s = load_scene(&scene)?;
+            write_file(&out, &cagebench::render::render_scene(&s))?;
+            eprintln!("wrote {out}");
+        }
+        Command::Solve {
+            scene,
+            method: margs,
+            no_volumes,
+            json,
+        } => {
+            let s = load_scene(&scene)?;
+            let m = method(&margs.method)?;
+            let opts = SolveOptions {
+                threads: margs.threads,
+                volumes: !no_volumes,
+            };
+            let run = solve(&s, m.as_ref(), &margs.given()?, &opts)?;
+            let r = &run.report;
+            if json {
+                return print_json(r);
+            }
+            println!(
+                "{} on {}: {} components among the probes, {:.2} ms (build {:.2} ms)",
+                r.method, r.scene, r.components_found, r.timing_ms["total"], r.timing_ms["build"]
+            );
+            let p: Vec<String> = r.params.iter().map(|(k, v)| format!("{k}={v}")).collect();
+            println!("  params: {}", p.join(", "));
+            for p in &r.probes {
+                println!(
+                    "  probe {:<12} region {:<8} {:<12} component {}",
+                    p.name,
+                    p.region.as_deref().unwrap_or("-"),
+                    p.verdict.to_string(),
+                    p.component.map(|c| c.to_string()).unwrap_or("-".into())
+                );
+            }
+            for c in &r.components {
+                println!(
+                    "  component {:<6} {:<9} probes {:?} volume [{}, {}]",
+                    c.id,
+                    if c.bounded { "bounded" } else { "unbounded" },
+                    c.probes,
+                    c.volume_lower.map(|v| format!("{v:.1}")).unwrap_or("-".into()),
+                    c.volume_upper.map(|v| format!("{v:.1}")).unwrap_or("-".into()),
+                );
+            }
+        }
+        Command::Query {
+            scene,
+            from,
+            to,
+            caged,
+            method: margs,
+            json,
+        } => {
+            let s = load_scene(&scene)?;
+            let m = method(&margs.method)?;
+            let opts = SolveOptions {
+                threads: margs.threads,
+                volumes: false,
+            };
+            let run = solve(&s, m.as_ref(), &margs.given()?, &opts)?;
+            let sol = run.solution.as_ref();
+            let value = if let Some(c) = caged {
+                let pose = parse_pose(&c, "--caged")?;
+                let loc = sol.locate(&pose);
+                serde_json::json!({
+                    "question": "caged",
+                    "verdict": cage_verdict(sol, loc),
+                    "configuration": pose.to_array(),
+                    "component": component_of(loc),
+                    "method": run.report.method,
+                    "params": run.report.params,
+                })
+            } else {
+                let (Some(f), Some(t)) = (from, to) else {
+                    bail!("query needs --from and --to, or --caged");
+                };
+                let a = parse_pose(&f, "--from")?;
+                let b = parse_pose(&t, "--to")?;
+                let (la, lb) = (sol.locate(&a), sol.locate(&b));
+                serde_json::json!({
+                    "question": "path",
+                    "verdict": pair_verdict(la, lb),
+                    "from": a.to_array(),
+                    "to": b.to_array(),
+                    "components": [component_of(la), component_of(lb)],
+                    "method": run.report.method,
+                    "params": run.report.params,
+                })
+            };
+            if json {
+                return print_json(&value);
+            }
+            println!("{}", value["verdict"].as_str().unwrap_or("?"));
+        }
+    }
+    Ok(())
+}
+
+fn component_of(l: cagebench::method::Location) -> Option<usize> {
+    match l {
+        cagebench::method::Location::Component(c) => Some(c),
+        cagebench::method::Location::Collision => None,
+    }
+}
+
+fn main() {
+    let cli = Cli::parse();
+    if let Err(e) = run(cli) {
+        eprintln!("error: {e:#}");
+        std::process::exit(2);
+    }
+}

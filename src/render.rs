@@ -1,1 +1,204 @@
-//! SVG figures of scenes and slices.
+//! SVG figures: a scene (polygons, cover discs, the object at each probe, labels) and, on top of
+//! the same frame, anything drawn in workspace coordinates (slices, witness paths).
+
+use crate::geometry::{Bounds, Disc, Polygon, Pose, P2};
+use crate::scene::Scene;
+use std::fmt::Write;
+
+/// Colours for regions / components, cycled.
+pub const PALETTE: [&str; 10] = [
+    "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b", "#e377c2",
+    "#bcbd22", "#7f7f7f",
+];
+
+/// An SVG canvas in workspace coordinates (y up), scaled to a fixed pixel width.
+pub struct Svg {
+    view: Bounds,
+    scale: f64,
+    body: String,
+}
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+impl Svg {
+    /// A canvas showing `view`, `width_px` pixels wide.
+    pub fn new(view: Bounds, width_px: f64) -> Self {
+        let scale = width_px / view.width().max(1e-300);
+        Svg {
+            view,
+            scale,
+            body: String::new(),
+        }
+    }
+
+    fn px(&self, p: &P2) -> (f64, f64) {
+        (
+            (p.x - self.view.xmin) * self.scale,
+            (self.view.ymax - p.y) * self.scale,
+        )
+    }
+
+    /// Line width of `w` pixels whatever the scale.
+    fn stroke(w: f64) -> String {
+        format!("{w:.2}")
+    }
+
+    pub fn polygon(&mut self, poly: &Polygon, fill: &str, stroke: &str, opacity: f64) {
+        self.points_polygon(poly.vertices(), fill, stroke, opacity);
+    }
+
+    pub fn points_polygon(&mut self, pts: &[P2], fill: &str, stroke: &str, opacity: f64) {
+        let pts: Vec<String> = pts
+            .iter()
+            .map(|v| {
+                let (x, y) = self.px(v);
+                format!("{x:.2},{y:.2}")
+            })
+            .collect();
+        let _ = writeln!(
+            self.body,
+            r#"<polygon points="{}" fill="{fill}" fill-opacity="{opacity}" stroke="{stroke}" stroke-width="{}"/>"#,
+            pts.join(" "),
+            Self::stroke(0.8)
+        );
+    }
+
+    pub fn circle(&mut self, d: &Disc, fill: &str, stroke: &str, opacity: f64) {
+        let (x, y) = self.px(&d.center());
+        let _ = writeln!(
+            self.body,
+            r#"<circle cx="{x:.2}" cy="{y:.2}" r="{:.2}" fill="{fill}" fill-opacity="{opacity}" stroke="{stroke}" stroke-width="{}"/>"#,
+            d.r * self.scale,
+            Self::stroke(0.4)
+        );
+    }
+
+    pub fn polyline(&mut self, pts: &[P2], stroke: &str, width_px: f64) {
+        let pts: Vec<String> = pts
+            .iter()
+            .map(|v| {
+                let (x, y) = self.px(v);
+                format!("{x:.2},{y:.2}")
+            })
+            .collect();
+        let _ = writeln!(
+            self.body,
+            r#"<polyline points="{}" fill="none" stroke="{stroke}" stroke-width="{width_px:.2}"/>"#,
+            pts.join(" ")
+        );
+    }
+
+    pub fn text(&mut self, at: &P2, text: &str, colour: &str, size_px: f64) {
+        let (x, y) = self.px(at);
+        let _ = writeln!(
+            self.body,
+            r#"<text x="{x:.2}" y="{y:.2}" font-family="sans-serif" font-size="{size_px:.1}" fill="{colour}">{}</text>"#,
+            esc(text)
+        );
+    }
+
+    /// A caption in pixel coordinates from the top-left corner.
+    pub fn caption(&mut self, text: &str) {
+        let _ = writeln!(
+            self.body,
+            r#"<text x="8" y="18" font-family="sans-serif" font-size="14" fill="black">{}</text>"#,
+            esc(text)
+        );
+    }
+
+    pub fn finish(self) -> String {
+        let w = self.view.width() * self.scale;
+        let h = self.view.height() * self.scale;
+        format!(
+            "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w:.0}\" height=\"{h:.0}\" viewBox=\"0 0 {w:.2} {h:.2}\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n{}</svg>\n",
+            self.body
+        )
+    }
+}
+
+/// The view of a scene figure: its bounds and obstacles, with a margin.
+pub fn scene_view(scene: &Scene) -> Bounds {
+    let mut b = scene.bounds;
+    let ob = scene.obstacles.bounds();
+    if !ob.is_empty() {
+        b.include_point(&P2::new(ob.xmin, ob.ymin));
+        b.include_point(&P2::new(ob.xmax, ob.ymax));
+    }
+    b.grown(0.03 * b.width().max(b.height()))
+}
+
+fn region_colour(scene: &Scene, region: Option<&str>) -> &'static str {
+    match region {
+        None => "#444444",
+        Some(r) => {
+            let i = scene
+                .truth
+                .regions
+                .iter()
+                .position(|x| x.name == r)
+                .unwrap_or(0);
+            PALETTE[i % PALETTE.len()]
+        }
+    }
+}
+
+/// Draws the object at a pose: its polygon outline and its discs.
+pub fn draw_object(svg: &mut Svg, scene: &Scene, pose: &Pose, colour: &str) {
+    if let Some(p) = &scene.object.polygon {
+        svg.polygon(&p.transformed(pose), colour, colour, 0.15);
+    }
+    for d in scene.object.discs_at(pose) {
+        svg.circle(&d, colour, colour, 0.35);
+    }
+}
+
+/// Draws the obstacles: polygons in grey, their cover discs in blue outline, explicit discs grey.
+pub fn draw_obstacles(svg: &mut Svg, scene: &Scene) {
+    for p in &scene.obstacles.polygons {
+        svg.polygon(p, "#9a9a9a", "#555555", 0.6);
+    }
+    let explicit = scene.obstacles.explicit_discs.len();
+    for (k, d) in scene.obstacles.discs.iter().enumerate() {
+        if k < explicit {
+            svg.circle(d, "#7a7a7a", "#444444", 0.7);
+        } else {
+            svg.circle(d, "#4a78c8", "#2a4a88", 0.25);
+        }
+    }
+}
+
+/// The scene figure: polygons, cover discs, the object at each probe, labels.
+pub fn render_scene(scene: &Scene) -> String {
+    let view = scene_view(scene);
+    let mut svg = Svg::new(view, 1000.0);
+    draw_obstacles(&mut svg, scene);
+    let label_size = 12.0;
+    for p in &scene.probes {
+        let colour = region_colour(scene, p.region.as_deref());
+        draw_object(&mut svg, scene, &p.pose, colour);
+        let label = match &p.region {
+            Some(r) => format!("{} [{r}]", p.name),
+            None => p.name.clone(),
+        };
+        svg.text(
+            &P2::new(p.pose.x, p.pose.y + scene.object.diam() * 1.1),
+            &label,
+            colour,
+            label_size,
+        );
+    }
+    svg.caption(&format!(
+        "{}: {} obstacle discs (R = {}), {} object discs, {} probes",
+        scene.name,
+        scene.obstacles.discs.len(),
+        scene.cover.obstacle_radius,
+        scene.object.discs.len(),
+        scene.probes.len()
+    ));
+    svg.finish()
+}

@@ -99,9 +99,9 @@ pub struct TruthFile {
 /// Reads, parses and validates a scene file.
 pub fn load_scene_file(path: &std::path::Path) -> Result<Scene> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+    let text = std::fs::read_to_string(path).map_err(|err| Error::Io {
         file: file.clone(),
-        source,
+        err,
     })?;
     parse_scene_toml(&text, &file)
 }
