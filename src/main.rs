@@ -262,6 +262,10 @@ fn run(cli: Cli) -> Result<()> {
             method: margs,
             json,
         } => {
+            // Parse the configurations before any work.
+            let caged = caged.map(|c| parse_pose(&c, "--caged")).transpose()?;
+            let from = from.map(|c| parse_pose(&c, "--from")).transpose()?;
+            let to = to.map(|c| parse_pose(&c, "--to")).transpose()?;
             let s = load_scene(&scene)?;
             let m = method(&margs.method)?;
             let opts = SolveOptions {
@@ -270,8 +274,7 @@ fn run(cli: Cli) -> Result<()> {
             };
             let run = solve(&s, m.as_ref(), &margs.given()?, &opts)?;
             let sol = run.solution.as_ref();
-            let value = if let Some(c) = caged {
-                let pose = parse_pose(&c, "--caged")?;
+            let value = if let Some(pose) = caged {
                 let loc = sol.locate(&pose);
                 serde_json::json!({
                     "question": "caged",
@@ -282,11 +285,9 @@ fn run(cli: Cli) -> Result<()> {
                     "params": run.report.params,
                 })
             } else {
-                let (Some(f), Some(t)) = (from, to) else {
+                let (Some(a), Some(b)) = (from, to) else {
                     bail!("query needs --from and --to, or --caged");
                 };
-                let a = parse_pose(&f, "--from")?;
-                let b = parse_pose(&t, "--to")?;
                 let (la, lb) = (sol.locate(&a), sol.locate(&b));
                 serde_json::json!({
                     "question": "path",

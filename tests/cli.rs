@@ -1,0 +1,118 @@
+//! End-to-end tests of the `cagebench` binary: exit codes, JSON contracts, files written.
+
+use std::process::Command;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_cagebench"))
+}
+
+fn run(args: &[&str]) -> (i32, String, String) {
+    let out = bin().args(args).output().expect("binary runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let (code, out, err) = run(args);
+    assert_eq!(code, 0, "{args:?} failed: {err}");
+    serde_json::from_str(&out).unwrap_or_else(|e| panic!("{args:?}: not JSON ({e}): {out}"))
+}
+
+const SCENE: &str = r#"
+name = "cli-scene"
+bounds = [0.0, 0.0, 100.0, 60.0]
+[cover]
+obstacle_radius = 2.0
+object_radius = 1.0
+[[obstacle]]
+polygon = [[10, 10], [30, 10], [30, 20], [10, 20]]
+[object]
+discs = [[-2, 0, 1], [0, 0, 1], [2, 0, 1]]
+[[probe]]
+name = "a"
+x = 50.0
+y = 30.0
+region = "out"
+[truth]
+regions = [{ name = "out", bounded = false }]
+"#;
+
+fn temp_scene(text: &str) -> (tempfile::TempDir, String) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("scene.toml");
+    std::fs::write(&path, text).unwrap();
+    (dir, path.display().to_string())
+}
+
+#[test]
+fn show_json_contract_on_a_file() {
+    let (_d, path) = temp_scene(SCENE);
+    let v = json(&["show", &path, "--json"]);
+    assert_eq!(v["scene"], "cli-scene");
+    assert!(v["obstacle_discs"].as_u64().unwrap() > 0);
+    assert_eq!(v["object_discs"], 3);
+    assert_eq!(v["bounds"], serde_json::json!([0.0, 0.0, 100.0, 60.0]));
+    assert_eq!(v["probes"][0]["name"], "a");
+    assert_eq!(v["probes"][0]["region"], "out");
+    assert_eq!(v["truth"]["regions"][0]["bounded"], false);
+    assert!(v["truth"]["connected"].is_array());
+}
+
+#[test]
+fn malformed_file_fails_cleanly_naming_the_field() {
+    let (_d, path) = temp_scene(&SCENE.replace("object_radius = 1.0", "object_radius = -1.0"));
+    let (code, out, err) = run(&["show", &path]);
+    assert_ne!(code, 0);
+    assert!(out.is_empty());
+    assert!(err.contains("cover.object_radius") && err.contains("-1"), "{err}");
+    assert!(err.contains(&path), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn unparsable_file_and_missing_file_fail_cleanly() {
+    let (_d, path) = temp_scene("bounds = [0, 0, 1");
+    let (code, _, err) = run(&["show", &path]);
+    assert_ne!(code, 0);
+    assert!(err.contains(&path) && !err.contains("panicked"), "{err}");
+    let (code, _, err) = run(&["show", "no/such/scene.toml"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("no/such/scene.toml") && !err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn unknown_family_and_parameter_fail_cleanly() {
+    let (code, _, err) = run(&["show", "nosuchfamily"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("nosuchfamily"), "{err}");
+}
+
+#[test]
+fn render_writes_an_svg() {
+    let (d, path) = temp_scene(SCENE);
+    let out = d.path().join("sub/fig.svg");
+    let (code, _, err) = run(&["render", &path, "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let svg = std::fs::read_to_string(&out).unwrap();
+    assert!(svg.starts_with("<?xml") && svg.trim_end().ends_with("</svg>"));
+    assert!(svg.contains("<circle") && svg.contains("<polygon"));
+}
+
+#[test]
+fn scenes_and_methods_list() {
+    let (code, _, err) = run(&["scenes"]);
+    assert_eq!(code, 0, "{err}");
+    let (code, _, err) = run(&["methods"]);
+    assert_eq!(code, 0, "{err}");
+}
+
+#[test]
+fn bad_pose_is_named() {
+    let (_d, path) = temp_scene(SCENE);
+    let (code, _, err) = run(&["query", &path, "--caged", "1,2"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("--caged") && err.contains("1,2"), "{err}");
+}
