@@ -13,6 +13,7 @@ pub mod cover;
 pub mod error;
 pub mod families;
 pub mod geometry;
+pub mod harness;
 pub mod method;
 pub mod render;
 pub mod scene;

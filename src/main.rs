@@ -8,7 +8,18 @@ use cagebench::solve::{method, methods, solve, SolveOptions};
 use cagebench::summary::SceneSummary;
 use clap::{Args, Parser, Subcommand};
 use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::io::Write as _;
 use std::path::Path;
+
+/// Output is collected and written once at the end, so that a closed pipe (`| head`) ends the
+/// program quietly instead of with a panic.
+macro_rules! outln {
+    ($out:expr, $($arg:tt)*) => {{ let _ = writeln!($out, $($arg)*); }};
+}
+macro_rules! outp {
+    ($out:expr, $($arg:tt)*) => {{ let _ = write!($out, $($arg)*); }};
+}
 
 #[derive(Parser)]
 #[command(
@@ -84,11 +95,17 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Draw a scene as SVG (polygons, cover discs, the object at each probe).
+    /// Draw a scene as SVG (polygons, cover discs, the object at each probe), or with
+    /// `--theta` the slice method's slice at that orientation (discs, free cells by component).
     Render {
         scene: String,
         #[arg(long)]
         out: String,
+        /// Draw the slice containing this orientation (radians) instead of the scene.
+        #[arg(long)]
+        theta: Option<f64>,
+        #[command(flatten)]
+        method: MethodArgs,
     },
     /// Run a method on a scene and answer every probe and probe pair.
     Solve {
@@ -143,12 +160,12 @@ fn write_file(path: &str, text: &str) -> Result<()> {
     std::fs::write(path, text).with_context(|| format!("cannot write {path}"))
 }
 
-fn print_json<T: serde::Serialize>(v: &T) -> Result<()> {
-    println!("{}", serde_json::to_string_pretty(v)?);
+fn print_json<T: serde::Serialize>(out: &mut String, v: &T) -> Result<()> {
+    outln!(out, "{}", serde_json::to_string_pretty(v)?);
     Ok(())
 }
 
-fn run(cli: Cli) -> Result<()> {
+fn run(cli: Cli, out: &mut String) -> Result<()> {
     match cli.command {
         Command::Scenes { json } => {
             let fams = families();
@@ -163,12 +180,12 @@ fn run(cli: Cli) -> Result<()> {
                         })
                     })
                     .collect();
-                return print_json(&v);
+                return print_json(out, &v);
             }
             for f in fams {
-                println!("{}: {}", f.name(), f.description());
+                outln!(out, "{}: {}", f.name(), f.description());
                 for p in f.parameters() {
-                    println!("    {:<10} default {:<8} {}", p.key, p.default, p.doc);
+                    outln!(out, "    {:<10} default {:<8} {}", p.key, p.default, p.doc);
                 }
             }
         }
@@ -185,16 +202,16 @@ fn run(cli: Cli) -> Result<()> {
                         })
                     })
                     .collect();
-                return print_json(&v);
+                return print_json(out, &v);
             }
             for m in ms {
-                println!("{}: {}", m.name(), m.description());
+                outln!(out, "{}: {}", m.name(), m.description());
                 for p in m.parameters() {
                     let d = p
                         .default
                         .map(|d| d.to_string())
                         .unwrap_or_else(|| "(derived)".to_string());
-                    println!("    {:<12} default {:<10} {}", p.key, d, p.doc);
+                    outln!(out, "    {:<12} default {:<10} {}", p.key, d, p.doc);
                 }
             }
         }
@@ -202,14 +219,32 @@ fn run(cli: Cli) -> Result<()> {
             let s = load_scene(&scene)?;
             let summary = SceneSummary::of(&s);
             if json {
-                return print_json(&summary);
+                return print_json(out, &summary);
             }
-            print!("{}", summary.to_text());
+            outp!(out, "{}", summary.to_text());
         }
-        Command::Render { scene, out } => {
+        Command::Render {
+            scene,
+            out: path,
+            theta,
+            method: margs,
+        } => {
             let s = load_scene(&scene)?;
-            write_file(&out, &cagebench::render::render_scene(&s))?;
-            eprintln!("wrote {out}");
+            let svg = match theta {
+                None => cagebench::render::render_scene(&s),
+                Some(t) => {
+                    if margs.method != "slice" {
+                        bail!("render --theta draws a slice of the slice method; --method {} has no slices", margs.method);
+                    }
+                    if !t.is_finite() {
+                        bail!("--theta {t}: must be a finite number");
+                    }
+                    let sol = cagebench::slice::build_slice_solution(&s, &margs.given()?, margs.threads)?;
+                    cagebench::render::render_slice(&s, &sol.slice_view(t))
+                }
+            };
+            write_file(&path, &svg)?;
+            eprintln!("wrote {path}");
         }
         Command::Solve {
             scene,
@@ -226,16 +261,16 @@ fn run(cli: Cli) -> Result<()> {
             let run = solve(&s, m.as_ref(), &margs.given()?, &opts)?;
             let r = &run.report;
             if json {
-                return print_json(r);
+                return print_json(out, r);
             }
-            println!(
+            outln!(out, 
                 "{} on {}: {} components among the probes, {:.2} ms (build {:.2} ms)",
                 r.method, r.scene, r.components_found, r.timing_ms["total"], r.timing_ms["build"]
             );
             let p: Vec<String> = r.params.iter().map(|(k, v)| format!("{k}={v}")).collect();
-            println!("  params: {}", p.join(", "));
+            outln!(out, "  params: {}", p.join(", "));
             for p in &r.probes {
-                println!(
+                outln!(out, 
                     "  probe {:<12} region {:<8} {:<12} component {}",
                     p.name,
                     p.region.as_deref().unwrap_or("-"),
@@ -244,7 +279,7 @@ fn run(cli: Cli) -> Result<()> {
                 );
             }
             for c in &r.components {
-                println!(
+                outln!(out, 
                     "  component {:<6} {:<9} probes {:?} volume [{}, {}]",
                     c.id,
                     if c.bounded { "bounded" } else { "unbounded" },
@@ -300,9 +335,9 @@ fn run(cli: Cli) -> Result<()> {
                 })
             };
             if json {
-                return print_json(&value);
+                return print_json(out, &value);
             }
-            println!("{}", value["verdict"].as_str().unwrap_or("?"));
+            outln!(out, "{}", value["verdict"].as_str().unwrap_or("?"));
         }
     }
     Ok(())
@@ -315,9 +350,22 @@ fn component_of(l: cagebench::method::Location) -> Option<usize> {
     }
 }
 
+fn flush(out: &str) {
+    let mut stdout = std::io::stdout().lock();
+    if let Err(e) = stdout.write_all(out.as_bytes()).and_then(|_| stdout.flush()) {
+        if e.kind() != std::io::ErrorKind::BrokenPipe {
+            eprintln!("error: cannot write to stdout: {e}");
+            std::process::exit(2);
+        }
+    }
+}
+
 fn main() {
     let cli = Cli::parse();
-    if let Err(e) = run(cli) {
+    let mut out = String::new();
+    let result = run(cli, &mut out);
+    flush(&out);
+    if let Err(e) = result {
         eprintln!("error: {e:#}");
         std::process::exit(2);
     }

@@ -202,3 +202,62 @@ pub fn render_scene(scene: &Scene) -> String {
     ));
     svg.finish()
 }
+
+/// One slice of the slice method: its collision discs, its free triangles coloured by graph
+/// component (the infinity component pale grey, outside the hull left white), probes marked
+/// (filled when their orientation lies in this slice).
+pub fn render_slice(scene: &Scene, view: &crate::slice::SliceView) -> String {
+    let mut b = scene_view(scene);
+    for d in &view.discs {
+        b.include_disc(d);
+    }
+    let mut svg = Svg::new(b, 1000.0);
+    for d in &view.discs {
+        svg.circle(d, "#f4b6b6", "#c06060", 0.5);
+    }
+    // Stable colours: components in order of first appearance.
+    let mut order: Vec<usize> = Vec::new();
+    for t in &view.free_triangles {
+        if t.component != view.infinity && !order.contains(&t.component) {
+            order.push(t.component);
+        }
+    }
+    for t in &view.free_triangles {
+        let pts: Vec<P2> = t.p.iter().map(|q| P2::new(q[0], q[1])).collect();
+        let colour = if t.component == view.infinity {
+            "#dddddd"
+        } else {
+            let i = order.iter().position(|&c| c == t.component).unwrap_or(0);
+            PALETTE[i % PALETTE.len()]
+        };
+        svg.points_polygon(&pts, colour, "none", 0.55);
+    }
+    let hull: Vec<P2> = view.hull.iter().map(|q| P2::new(q[0], q[1])).collect();
+    if hull.len() >= 2 {
+        let mut closed = hull.clone();
+        closed.push(hull[0]);
+        svg.polyline(&closed, "#888888", 0.8);
+    }
+    let mark = scene.object.min_radius().max(1e-9) * 0.6;
+    for p in &scene.probes {
+        let theta = crate::geometry::wrap_angle(p.pose.theta);
+        let inside = theta >= view.lo && theta <= view.hi
+            || crate::geometry::wrap_angle(theta - view.lo) <= view.hi - view.lo;
+        let d = Disc::new(p.pose.x, p.pose.y, mark);
+        svg.circle(&d, if inside { "black" } else { "white" }, "black", 1.0);
+        svg.text(&P2::new(p.pose.x + mark * 1.5, p.pose.y + mark * 1.5), &p.name, "black", 11.0);
+    }
+    svg.caption(&format!(
+        "{}: slice {} (theta in [{:.4}, {:.4}], core at {:.4}, shrink {:.4}); {} discs, {} free triangles, {} bounded components",
+        scene.name,
+        view.slice,
+        view.lo,
+        view.hi,
+        view.phi,
+        view.shrink,
+        view.discs.len(),
+        view.free_triangles.len(),
+        order.len()
+    ));
+    svg.finish()
+}

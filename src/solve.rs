@@ -12,7 +12,7 @@ use std::time::Instant;
 
 /// Every registered method.
 pub fn methods() -> Vec<Box<dyn Method>> {
-    vec![]
+    vec![Box::new(crate::slice::SliceMethod), Box::new(crate::baselines::cells::CellMethod::default()), Box::new(crate::baselines::mccarthy::McCarthyMethod::default())]
 }
 
 /// The method with this name.

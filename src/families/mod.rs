@@ -3,6 +3,19 @@
 //! Every family is seeded and deterministic; every parameter has a documented default, listed
 //! by `cagebench scenes`.
 
+mod corridor;
+mod ladder;
+mod maze;
+mod paper;
+mod ring;
+mod shapes;
+
+pub use corridor::{Corridor, KAPPA_MIN_FRAC};
+pub use ladder::{ladder_bound, Ladder};
+pub use maze::Maze;
+pub use paper::Paper;
+pub use ring::Ring;
+
 use crate::error::{Error, Result};
 use crate::scene::Scene;
 use serde::Serialize;
@@ -85,7 +98,13 @@ impl FamilyParams {
 
 /// Every registered family.
 pub fn families() -> Vec<Box<dyn Family>> {
-    vec![]
+    vec![
+        Box::new(Paper),
+        Box::new(Ring),
+        Box::new(Corridor),
+        Box::new(Ladder),
+        Box::new(Maze),
+    ]
 }
 
 pub fn family(name: &str) -> Result<Box<dyn Family>> {

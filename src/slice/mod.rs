@@ -1,1 +1,480 @@
-//! The slice method (METHOD.md section 2). Being written.
+//! The slice method (METHOD.md section 2): Varava, Carvalho, Pokorny, Kragic, "Free space of
+//! rigid objects: caging, path non-existence, and narrow passage detection".
+//!
+//! Pipeline: [`partition`] cuts SO(2) into slices and fixes the core shrink; [`cells`] builds
+//! each slice's collision discs, Delaunay triangulation, blocked edges, covered triangles and
+//! free-cell components (slices in parallel); [`graph`] joins components of adjacent slices
+//! whose regions overlap; [`solution`] answers queries; [`volume`] gives certified volume
+//! bounds; [`check`] is an independent checker of the certificates, used by the tests.
+
+pub mod cells;
+pub mod check;
+pub mod graph;
+pub mod partition;
+pub mod prune;
+pub mod solution;
+pub mod volume;
+
+pub use cells::{FreeTriangle, SliceCells, SliceEdge, SliceFree};
+pub use partition::{Mode, Partition, SliceInterval};
+pub use solution::{SliceSolution, SliceView, ViewTriangle};
+
+use crate::error::{Error, Result};
+use crate::geometry::Disc;
+use crate::method::{Method, ParamReader, ParamSpec, ParamValue, Params, Prepared, Solution};
+use crate::scene::Scene;
+use rayon::prelude::*;
+use std::collections::BTreeMap;
+use std::sync::OnceLock;
+use std::time::Instant;
+
+const NAME: &str = "slice";
+
+/// Default of `eps_frac`: eps = 0.30 r, the paper's first column.
+pub const DEFAULT_EPS_FRAC: f64 = 0.30;
+/// Default relative tolerance (times the scene scale).
+pub const DEFAULT_TOLERANCE: f64 = 1e-9;
+/// Default cap on the slice count.
+pub const DEFAULT_MAX_SLICES: usize = 100_000;
+/// Default subdivision depth of the volume quadrature.
+pub const DEFAULT_VOLUME_DEPTH: u32 = 4;
+/// Default of `prune_margin`: drop a collision disc when a ball of twice its radius is buried.
+pub const DEFAULT_PRUNE_MARGIN: f64 = 1.0;
+/// Cell budget of the pruning depth grid.
+const PRUNE_GRID_CELLS: usize = 4_000_000;
+
+/// The slice method.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct SliceMethod;
+
+/// Every resolved setting of a slice build.
+#[derive(Clone, Debug)]
+pub struct SliceSettings {
+    pub mode: Mode,
+    /// eps: the requested bound on the shrink (tight) or the shrink itself (paper).
+    pub eps: f64,
+    pub eps_frac: f64,
+    pub partition: Partition,
+    pub tolerance: f64,
+    /// Absolute tolerance, `tolerance * scene.scale()`.
+    pub tol: f64,
+    pub rho: f64,
+    pub diam: f64,
+    pub max_slices: usize,
+    pub volume_depth: u32,
+    pub prune: bool,
+    pub prune_margin: f64,
+}
+
+/// The slice method prepared on one scene.
+pub struct SlicePrepared {
+    pub settings: SliceSettings,
+    obstacles: Vec<Disc>,
+    object: Vec<Disc>,
+}
+
+impl SliceMethod {
+    fn specs() -> Vec<ParamSpec> {
+        vec![
+            ParamSpec {
+                key: "mode",
+                default: Some(ParamValue::Str("tight".into())),
+                doc: "tight: centred slices, shrink 2 sin(h/2) rho; paper: slices [phi_k, phi_k + dphi], core at the left end, shrink eps",
+            },
+            ParamSpec {
+                key: "eps_frac",
+                default: Some(ParamValue::Float(DEFAULT_EPS_FRAC)),
+                doc: "eps as a fraction of the smallest object disc radius r",
+            },
+            ParamSpec {
+                key: "slices",
+                default: None,
+                doc: "slice count s (overrides eps_frac; then eps is the shrink that s implies)",
+            },
+            ParamSpec {
+                key: "tolerance",
+                default: Some(ParamValue::Float(DEFAULT_TOLERANCE)),
+                doc: "relative tolerance; the absolute one is tolerance x scene scale",
+            },
+            ParamSpec {
+                key: "max_slices",
+                default: Some(ParamValue::Int(DEFAULT_MAX_SLICES as i64)),
+                doc: "refuse when more slices would be needed",
+            },
+            ParamSpec {
+                key: "prune",
+                default: Some(ParamValue::Bool(true)),
+                doc: "drop collision discs certainly buried in the collision set (sound; faster)",
+            },
+            ParamSpec {
+                key: "prune_margin",
+                default: Some(ParamValue::Float(DEFAULT_PRUNE_MARGIN)),
+                doc: "a disc of radius rad is dropped when a ball of radius (1 + prune_margin) rad about its centre is buried",
+            },
+            ParamSpec {
+                key: "volume_depth",
+                default: Some(ParamValue::Int(DEFAULT_VOLUME_DEPTH as i64)),
+                doc: "subdivision depth of the certified volume quadrature",
+            },
+        ]
+    }
+
+    /// Resolves the parameters against a scene.
+    pub fn settings(scene: &Scene, given: &BTreeMap<String, String>) -> Result<SliceSettings> {
+        let rd = ParamReader {
+            method: NAME,
+            given,
+        };
+        rd.check_known(&Self::specs())?;
+        let refuse = |reason: String| Error::Refused {
+            method: NAME.to_string(),
+            scene: scene.name.clone(),
+            reason,
+        };
+        let mode = match rd.choice("mode", &["tight", "paper"])?.as_deref() {
+            Some("paper") => Mode::Paper,
+            _ => Mode::Tight,
+        };
+        let tolerance = rd.positive_f64("tolerance")?.unwrap_or(DEFAULT_TOLERANCE);
+        let max_slices = rd.usize("max_slices")?.unwrap_or(DEFAULT_MAX_SLICES);
+        let volume_depth = match rd.usize("volume_depth")? {
+            Some(d) if d > 12 => return Err(rd.reject("volume_depth", d, "at most 12")),
+            Some(d) => d as u32,
+            None => DEFAULT_VOLUME_DEPTH,
+        };
+        let prune = rd.bool("prune")?.unwrap_or(true);
+        let prune_margin = match rd.f64("prune_margin")? {
+            Some(m) if m < 0.0 => return Err(rd.reject("prune_margin", m, "must be >= 0")),
+            Some(m) => m,
+            None => DEFAULT_PRUNE_MARGIN,
+        };
+        let object = &scene.object;
+        if object.discs.is_empty() {
+            return Err(refuse("the object has no discs".into()));
+        }
+        if let Some((i, d)) = object
+            .discs
+            .iter()
+            .enumerate()
+            .find(|(_, d)| !(d.r > 0.0 && d.x.is_finite() && d.y.is_finite() && d.r.is_finite()))
+        {
+            return Err(refuse(format!("object disc {i} = {d:?} is not a finite disc of positive radius")));
+        }
+        if let Some((j, d)) = scene
+            .obstacles
+            .discs
+            .iter()
+            .enumerate()
+            .find(|(_, d)| !(d.r > 0.0 && d.x.is_finite() && d.y.is_finite() && d.r.is_finite()))
+        {
+            return Err(refuse(format!("obstacle disc {j} = {d:?} is not a finite disc of positive radius")));
+        }
+        let r = object.min_radius();
+        let rho = object.rho();
+        let diam = object.diam();
+        let eps_frac_given = rd.positive_f64("eps_frac")?;
+        let slices_given = rd.usize("slices")?;
+        if slices_given == Some(0) {
+            return Err(rd.reject("slices", 0, "must be at least 1"));
+        }
+        let key_of_s = if slices_given.is_some() { "slices" } else { "eps_frac" };
+        let too_many = |s: usize| {
+            rd.reject(
+                key_of_s,
+                given.get(key_of_s).cloned().unwrap_or_else(|| DEFAULT_EPS_FRAC.to_string()),
+                format!(
+                    "needs {} slices, more than max_slices = {max_slices}",
+                    if s == usize::MAX { "too many".to_string() } else { s.to_string() }
+                ),
+            )
+        };
+        let (eps, partition) = match mode {
+            Mode::Tight => {
+                let (eps, s) = match slices_given {
+                    Some(s) => (None, s),
+                    None => {
+                        let eps = eps_frac_given.unwrap_or(DEFAULT_EPS_FRAC) * r;
+                        (Some(eps), Partition::tight_count_for_eps(eps, rho))
+                    }
+                };
+                if s > max_slices {
+                    return Err(too_many(s));
+                }
+                let p = Partition::tight(s, rho);
+                if p.shrink >= r {
+                    return Err(refuse(format!(
+                        "tight mode: the core vanishes: shrink e = 2 sin(h/2) rho = {} >= r = {r} with {s} slices",
+                        p.shrink
+                    )));
+                }
+                (eps.unwrap_or(p.shrink), p)
+            }
+            Mode::Paper => {
+                let (eps, dphi) = match slices_given {
+                    Some(s) => {
+                        let dphi = std::f64::consts::TAU / s as f64;
+                        (2.0 * (dphi / 2.0).sin() * diam, dphi)
+                    }
+                    None => {
+                        let eps = eps_frac_given.unwrap_or(DEFAULT_EPS_FRAC) * r;
+                        (eps, Partition::paper_dphi(eps, diam))
+                    }
+                };
+                if eps >= r {
+                    return Err(refuse(format!(
+                        "paper mode: the core vanishes: eps = {eps} >= r = {r}"
+                    )));
+                }
+                let s = Partition::paper_count(dphi);
+                if s > max_slices {
+                    return Err(too_many(s));
+                }
+                (eps, Partition::paper(dphi, eps))
+            }
+        };
+        Ok(SliceSettings {
+            mode,
+            eps,
+            eps_frac: eps / r,
+            partition,
+            tolerance,
+            tol: tolerance * scene.scale(),
+            rho,
+            diam,
+            max_slices,
+            volume_depth,
+            prune,
+            prune_margin,
+        })
+    }
+}
+
+impl Method for SliceMethod {
+    fn name(&self) -> &'static str {
+        NAME
+    }
+
+    fn description(&self) -> &'static str {
+        "slices of SO(2), Delaunay free cells per slice, connectivity graph across slices (Varava et al.)"
+    }
+
+    fn parameters(&self) -> Vec<ParamSpec> {
+        Self::specs()
+    }
+
+    fn prepare(&self, scene: &Scene, given: &BTreeMap<String, String>) -> Result<Box<dyn Prepared>> {
+        Ok(Box::new(SlicePrepared::new(scene, given)?))
+    }
+}
+
+impl SlicePrepared {
+    pub fn new(scene: &Scene, given: &BTreeMap<String, String>) -> Result<SlicePrepared> {
+        Ok(SlicePrepared {
+            settings: SliceMethod::settings(scene, given)?,
+            obstacles: scene.obstacles.discs.clone(),
+            object: scene.object.discs.clone(),
+        })
+    }
+
+    /// The timed build, returning the concrete solution.
+    pub fn build_solution(self, threads: usize) -> Result<SliceSolution> {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads.max(1))
+            .build()
+            .map_err(|e| Error::Other(format!("slice: cannot start {threads} threads: {e}")))?;
+        let st = &self.settings;
+        let tol = st.tol;
+        let (obstacles, object) = (&self.obstacles, &self.object);
+        let shrink = st.partition.shrink;
+        let tg = Instant::now();
+        let grid = if st.prune {
+            prune::DepthGrid::new(obstacles, PRUNE_GRID_CELLS)
+        } else {
+            None
+        };
+        let grid_ms = tg.elapsed().as_secs_f64() * 1e3;
+        let margin = st.prune_margin;
+        let t0 = Instant::now();
+        let built: Vec<Result<(SliceFree, _)>> = pool.install(|| {
+            st.partition
+                .slices
+                .par_iter()
+                .map(|sl| {
+                    let discs = slice_discs(obstacles, object, sl.phi, shrink, grid.as_ref(), margin);
+                    let b = cells::build_cells(discs, tol)?;
+                    let mut free = b.free();
+                    for t in free.triangles.iter_mut() {
+                        *t = graph::ccw(*t);
+                    }
+                    let tree = graph::triangle_tree(&free);
+                    Ok((free, tree))
+                })
+                .collect()
+        });
+        let mut slices = Vec::with_capacity(built.len());
+        let mut trees = Vec::with_capacity(built.len());
+        for b in built {
+            let (f, t) = b?;
+            slices.push(f);
+            trees.push(t);
+        }
+        let slices_ms = t0.elapsed().as_secs_f64() * 1e3;
+
+        let t1 = Instant::now();
+        let mut offsets = Vec::with_capacity(slices.len());
+        let mut total = 0usize;
+        for s in &slices {
+            offsets.push(total);
+            total += s.n_comps as usize;
+        }
+        let inf = total;
+        let pairs = st.partition.adjacent_pairs();
+        let joins: Vec<Vec<(usize, usize)>> = pool.install(|| {
+            pairs
+                .par_iter()
+                .map(|&(k, l)| {
+                    let nk = slices[k].n_comps;
+                    let nl = slices[l].n_comps;
+                    let to_global = |v: u32| {
+                        if v == nk + nl {
+                            inf
+                        } else if v < nk {
+                            offsets[k] + v as usize
+                        } else {
+                            offsets[l] + (v - nk) as usize
+                        }
+                    };
+                    graph::slice_pair_joins(&slices[k], &trees[k], &slices[l], &trees[l])
+                        .into_iter()
+                        .map(|(a, b)| (to_global(a), to_global(b)))
+                        .collect()
+                })
+                .collect()
+        });
+        let mut parent: Vec<usize> = (0..=total).collect();
+        fn find(p: &mut [usize], mut x: usize) -> usize {
+            while p[x] != x {
+                p[x] = p[p[x]];
+                x = p[x];
+            }
+            x
+        }
+        let mut union = |a: usize, b: usize| {
+            let (ra, rb) = (find(&mut parent, a), find(&mut parent, b));
+            if ra != rb {
+                parent[ra] = rb;
+            }
+        };
+        for k in 0..slices.len() {
+            union(offsets[k], inf);
+        }
+        for (a, b) in joins.into_iter().flatten() {
+            union(a, b);
+        }
+        let mut compact = vec![usize::MAX; total + 1];
+        let mut n_components = 0;
+        let mut global = vec![0; total + 1];
+        for v in 0..=total {
+            let r = find(&mut parent, v);
+            if compact[r] == usize::MAX {
+                compact[r] = n_components;
+                n_components += 1;
+            }
+            global[v] = compact[r];
+        }
+        let infinity = global[inf];
+        let graph_ms = t1.elapsed().as_secs_f64() * 1e3;
+
+        Ok(SliceSolution {
+            partition: st.partition.clone(),
+            slices,
+            trees,
+            offsets,
+            global,
+            n_components,
+            infinity,
+            obstacles: self.obstacles,
+            object: self.object,
+            tol,
+            volume_depth: st.volume_depth,
+            timings: vec![
+                ("prune_grid".into(), grid_ms),
+                ("slices".into(), slices_ms),
+                ("graph".into(), graph_ms),
+            ],
+            ball: OnceLock::new(),
+            grid,
+            prune_margin: margin,
+        })
+    }
+}
+
+impl Prepared for SlicePrepared {
+    fn resolved_params(&self) -> Params {
+        let s = &self.settings;
+        let mut p = Params::new();
+        p.insert("mode".into(), ParamValue::Str(s.mode.name().into()));
+        p.insert("eps".into(), ParamValue::Float(s.eps));
+        p.insert("eps_frac".into(), ParamValue::Float(s.eps_frac));
+        p.insert("slices".into(), ParamValue::Int(s.partition.len() as i64));
+        p.insert("shrink".into(), ParamValue::Float(s.partition.shrink));
+        p.insert("dphi".into(), ParamValue::Float(s.partition.dphi));
+        p.insert("tolerance".into(), ParamValue::Float(s.tolerance));
+        p.insert("tol".into(), ParamValue::Float(s.tol));
+        p.insert("rho".into(), ParamValue::Float(s.rho));
+        p.insert("diam".into(), ParamValue::Float(s.diam));
+        p.insert("max_slices".into(), ParamValue::Int(s.max_slices as i64));
+        p.insert("volume_depth".into(), ParamValue::Int(s.volume_depth as i64));
+        p.insert("prune".into(), ParamValue::Bool(s.prune));
+        p.insert("prune_margin".into(), ParamValue::Float(s.prune_margin));
+        p
+    }
+
+    fn build(self: Box<Self>, threads: usize) -> Result<Box<dyn Solution>> {
+        Ok(Box::new(self.build_solution(threads)?))
+    }
+}
+
+/// The collision discs of the core at `phi` (pruned through `grid` when given).
+pub fn slice_discs(
+    obstacles: &[Disc],
+    object: &[Disc],
+    phi: f64,
+    shrink: f64,
+    grid: Option<&prune::DepthGrid>,
+    margin: f64,
+) -> Vec<Disc> {
+    match grid {
+        Some(g) => prune::pruned_collision_discs(obstacles, object, phi, shrink, g, margin),
+        None => cells::collision_discs(obstacles, object, phi, shrink),
+    }
+}
+
+impl SlicePrepared {
+    /// Every slice's collision discs as the build would triangulate them (for benchmarks).
+    pub fn all_slice_discs(&self) -> Vec<Vec<Disc>> {
+        let st = &self.settings;
+        let grid = if st.prune {
+            prune::DepthGrid::new(&self.obstacles, PRUNE_GRID_CELLS)
+        } else {
+            None
+        };
+        st.partition
+            .slices
+            .iter()
+            .map(|sl| {
+                slice_discs(&self.obstacles, &self.object, sl.phi, st.partition.shrink, grid.as_ref(), st.prune_margin)
+            })
+            .collect()
+    }
+}
+
+/// Prepares and builds the slice method on a scene in one call (for the CLI's `render` and
+/// `query`, and for tests).
+pub fn build_slice_solution(
+    scene: &Scene,
+    given: &BTreeMap<String, String>,
+    threads: usize,
+) -> Result<SliceSolution> {
+    SlicePrepared::new(scene, given)?.build_solution(threads)
+}

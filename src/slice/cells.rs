@@ -1,0 +1,503 @@
+//! One slice: its collision discs, their Delaunay triangulation, blocked edges, covered
+//! triangles and the free-cell components (METHOD.md section 2, steps 3 and 4; the slice
+//! construction of Varava et al., with the alpha complex at alpha = rad^2 replaced by the
+//! equivalent-or-tighter "edge blocked / triangle covered" rules).
+
+use crate::error::{Error, Result};
+use crate::geometry::Disc;
+use spade::{DelaunayTriangulation, HasPosition, Point2, Triangulation};
+
+/// A collision-disc centre with its radius, as stored in the triangulation.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct SliceVertex {
+    pos: Point2<f64>,
+    rad: f64,
+}
+
+impl HasPosition for SliceVertex {
+    type Scalar = f64;
+    fn position(&self) -> Point2<f64> {
+        self.pos
+    }
+}
+
+/// Coordinates this close to zero are flushed to zero (spade rejects subnormal-like values);
+/// the shift is far below every tolerance.
+fn flush(v: f64) -> f64 {
+    if v.abs() < 1e-40 {
+        0.0
+    } else {
+        v
+    }
+}
+
+/// The collision discs of the core at orientation `phi`: centres `X_j - Rot(phi) Y_i`, radii
+/// `R_j + r_i - shrink` (METHOD.md section 2, step 3), not yet deduplicated.
+pub fn collision_discs(obstacles: &[Disc], object: &[Disc], phi: f64, shrink: f64) -> Vec<Disc> {
+    let (s, c) = phi.sin_cos();
+    let rotated: Vec<(f64, f64, f64)> = object
+        .iter()
+        .map(|d| (c * d.x - s * d.y, s * d.x + c * d.y, d.r - shrink))
+        .collect();
+    let mut out = Vec::with_capacity(obstacles.len() * object.len());
+    for o in obstacles {
+        for &(yx, yy, r) in &rotated {
+            out.push(Disc::new(flush(o.x - yx), flush(o.y - yy), o.r + r));
+        }
+    }
+    out
+}
+
+/// Merges discs with bit-identical centres, keeping the largest radius (their union).
+pub fn merge_duplicates(mut discs: Vec<Disc>) -> Vec<Disc> {
+    discs.sort_unstable_by(|a, b| {
+        a.x.total_cmp(&b.x)
+            .then(a.y.total_cmp(&b.y))
+            .then(b.r.total_cmp(&a.r))
+    });
+    discs.dedup_by(|later, kept| later.x == kept.x && later.y == kept.y);
+    discs
+}
+
+/// Delaunay triangulation of the disc centres (spade bulk load); duplicates are merged first
+/// when spade reports that it dropped some.
+pub(crate) fn triangulate(discs: Vec<Disc>) -> Result<(DelaunayTriangulation<SliceVertex>, usize)> {
+    let load = |d: &[Disc]| {
+        let verts: Vec<SliceVertex> = d
+            .iter()
+            .map(|d| SliceVertex {
+                pos: Point2::new(d.x, d.y),
+                rad: d.r,
+            })
+            .collect();
+        DelaunayTriangulation::<SliceVertex>::bulk_load(verts)
+            .map_err(|e| Error::Other(format!("slice triangulation failed: {e:?}")))
+    };
+    let n = discs.len();
+    let t = load(&discs)?;
+    if t.num_vertices() == n {
+        return Ok((t, n));
+    }
+    let merged = merge_duplicates(discs);
+    let m = merged.len();
+    Ok((load(&merged)?, m))
+}
+
+/// `|a - b| < rad_a + rad_b - tol`: the segment ab is covered by the two open discs.
+#[inline]
+pub fn edge_blocked(a: [f64; 2], ra: f64, b: [f64; 2], rb: f64, tol: f64) -> bool {
+    let lim = ra + rb - tol;
+    if lim <= 0.0 {
+        return false;
+    }
+    let dx = a[0] - b[0];
+    let dy = a[1] - b[1];
+    dx * dx + dy * dy < lim * lim
+}
+
+/// Whether the union of the three open discs covers the closed triangle, with margin `tol`.
+/// Sound: `false` whenever the answer is in doubt.
+///
+/// Equal radii: the point of a triangle farthest from its vertices is at most the circumradius
+/// away, so `circumradius < rad - tol` suffices. Unequal radii: `min_i pow_i(x)` (power
+/// distances) is, inside each power cell, a convex function, so its maximum over the triangle is
+/// attained at a vertex of a power cell clipped to the triangle: a triangle vertex, a crossing
+/// of a radical axis with an edge, or the radical centre. Each candidate must lie in some disc
+/// by more than `tol`.
+pub fn triangle_covered(p: &[[f64; 2]; 3], r: &[f64; 3], tol: f64) -> bool {
+    if r[0] == r[1] && r[1] == r[2] {
+        let rad = r[0] - tol;
+        if rad <= 0.0 {
+            return false;
+        }
+        let d2 = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2);
+        let (a2, b2, c2) = (d2(p[0], p[1]), d2(p[1], p[2]), d2(p[2], p[0]));
+        let o = (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0]);
+        // circumradius^2 = a^2 b^2 c^2 / (4 o^2) with o twice the signed area.
+        return a2 * b2 * c2 < 4.0 * o * o * rad * rad;
+    }
+    general_covered(p, r, tol)
+}
+
+fn general_covered(p: &[[f64; 2]; 3], r: &[f64; 3], tol: f64) -> bool {
+    if r.iter().any(|&x| x <= tol) {
+        return false;
+    }
+    let in_some = |x: [f64; 2]| {
+        (0..3).any(|i| {
+            let dx = x[0] - p[i][0];
+            let dy = x[1] - p[i][1];
+            let lim = r[i] - tol;
+            dx * dx + dy * dy < lim * lim
+        })
+    };
+    // Radical axis of discs a, b: 2 x.(c_b - c_a) = |c_b|^2 - |c_a|^2 - r_b^2 + r_a^2.
+    let axis = |a: usize, b: usize| {
+        let n = [p[b][0] - p[a][0], p[b][1] - p[a][1]];
+        let k = (p[b][0] * p[b][0] + p[b][1] * p[b][1]) - (p[a][0] * p[a][0] + p[a][1] * p[a][1])
+            - r[b] * r[b]
+            + r[a] * r[a];
+        (n, k)
+    };
+    const ILL: f64 = 1e-6;
+    for (a, b) in [(0, 1), (1, 2), (2, 0)] {
+        let (n, k) = axis(a, b);
+        let nn = (n[0] * n[0] + n[1] * n[1]).sqrt();
+        for (u, v) in [(0, 1), (1, 2), (2, 0)] {
+            let d = [p[v][0] - p[u][0], p[v][1] - p[u][1]];
+            let den = 2.0 * (d[0] * n[0] + d[1] * n[1]);
+            let dd = (d[0] * d[0] + d[1] * d[1]).sqrt();
+            let num = k - 2.0 * (p[u][0] * n[0] + p[u][1] * n[1]);
+            if den.abs() <= ILL * dd * nn {
+                // Axis (nearly) parallel to the edge: the crossing is ill-conditioned. If the
+                // difference of powers changes sign along the edge at all, give up.
+                let f0 = num;
+                let f1 = num - den;
+                if f0 * f1 <= 0.0 || f0.abs() <= ILL * nn * nn + ILL * k.abs() {
+                    return false;
+                }
+                continue;
+            }
+            let t = num / den;
+            if (-1e-12..=1.0 + 1e-12).contains(&t) {
+                let t = t.clamp(0.0, 1.0);
+                if !in_some([p[u][0] + t * d[0], p[u][1] + t * d[1]]) {
+                    return false;
+                }
+            }
+        }
+    }
+    // Radical centre.
+    let (n1, k1) = axis(0, 1);
+    let (n2, k2) = axis(0, 2);
+    let det = 2.0 * (n1[0] * n2[1] - n1[1] * n2[0]);
+    let scale = (n1[0].hypot(n1[1])) * (n2[0].hypot(n2[1]));
+    if det.abs() <= ILL * scale {
+        return false;
+    }
+    let x = [(k1 * n2[1] - k2 * n1[1]) / det, (n1[0] * k2 - n2[0] * k1) / det];
+    let inside = {
+        let o = |a: [f64; 2], b: [f64; 2], c: [f64; 2]| {
+            (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+        };
+        let area = o(p[0], p[1], p[2]);
+        let s = area.signum();
+        let slack = 1e-9 * area.abs();
+        s * o(p[0], p[1], x) >= -slack && s * o(p[1], p[2], x) >= -slack && s * o(p[2], p[0], x) >= -slack
+    };
+    if inside && !in_some(x) {
+        return false;
+    }
+    (0..3).all(|i| in_some(p[i]))
+}
+
+/// A free (uncovered) triangle of a slice, counter-clockwise, with its vertex discs' radii
+/// and its component within the slice (0 is the component of the outer face).
+#[derive(Clone, Copy, Debug)]
+pub struct FreeTriangle {
+    pub p: [[f64; 2]; 3],
+    pub rad: [f64; 3],
+    pub comp: u32,
+}
+
+/// What the solution keeps of one slice.
+#[derive(Clone, Debug, Default)]
+pub struct SliceFree {
+    pub triangles: Vec<FreeTriangle>,
+    /// Convex hull, counter-clockwise; empty when the centres span no triangle (then the outer
+    /// face is the whole plane).
+    pub hull: Vec<[f64; 2]>,
+    /// Components of the slice; component 0 holds the outer face.
+    pub n_comps: u32,
+    pub centres: usize,
+    pub all_triangles: usize,
+    pub covered: usize,
+    /// The collision discs when the centres span no triangle (fewer than 3, or collinear):
+    /// the free space is then the plane minus these discs.
+    pub degenerate_discs: Vec<Disc>,
+}
+
+/// Everything about one slice, for checking and rendering.
+#[derive(Clone, Debug, Default)]
+pub struct SliceCells {
+    /// Vertex discs (merged centres).
+    pub discs: Vec<Disc>,
+    /// Every Delaunay triangle, counter-clockwise vertex indices.
+    pub triangles: Vec<[usize; 3]>,
+    pub covered: Vec<bool>,
+    /// Component of each triangle (`None` when covered); component 0 holds the outer face.
+    pub triangle_comp: Vec<Option<u32>>,
+    /// Every Delaunay edge: its vertices, whether blocked, and the triangles on either side
+    /// (`None` = outer face).
+    pub edges: Vec<SliceEdge>,
+    pub n_comps: u32,
+}
+
+#[derive(Clone, Copy, Debug)]
+pub struct SliceEdge {
+    pub a: usize,
+    pub b: usize,
+    pub blocked: bool,
+    pub faces: [Option<usize>; 2],
+}
+
+fn find(parent: &mut [u32], mut x: u32) -> u32 {
+    while parent[x as usize] != x {
+        let g = parent[parent[x as usize] as usize];
+        parent[x as usize] = g;
+        x = g;
+    }
+    x
+}
+
+fn union(parent: &mut [u32], a: u32, b: u32) {
+    let (ra, rb) = (find(parent, a), find(parent, b));
+    if ra != rb {
+        // Keep the smaller root, so the outer face (index 0) stays a root.
+        if ra < rb {
+            parent[rb as usize] = ra;
+        } else {
+            parent[ra as usize] = rb;
+        }
+    }
+}
+
+/// The free cells of one slice from its collision discs.
+pub(crate) struct Built {
+    pub tri: DelaunayTriangulation<SliceVertex>,
+    pub covered: Vec<bool>,
+    pub blocked: Vec<bool>,
+    /// Component per face index (0 = outer face), `u32::MAX` for covered triangles.
+    pub comp: Vec<u32>,
+    pub n_comps: u32,
+    pub centres: usize,
+}
+
+pub(crate) fn build_cells(discs: Vec<Disc>, tol: f64) -> Result<Built> {
+    let (tri, centres) = triangulate(discs)?;
+    let ne = tri.num_undirected_edges();
+    let mut blocked = vec![false; ne];
+    for e in tri.undirected_edges() {
+        let [a, b] = e.vertices();
+        let (a, b) = (a.data(), b.data());
+        blocked[e.fix().index()] =
+            edge_blocked([a.pos.x, a.pos.y], a.rad, [b.pos.x, b.pos.y], b.rad, tol);
+    }
+    let nf = tri.num_all_faces();
+    let mut covered = vec![false; nf];
+    for f in tri.inner_faces() {
+        let edges = f.adjacent_edges();
+        if edges.iter().all(|e| blocked[e.as_undirected().fix().index()]) {
+            let v = f.vertices();
+            let p = [0, 1, 2].map(|i| [v[i].data().pos.x, v[i].data().pos.y]);
+            let r = [0, 1, 2].map(|i| v[i].data().rad);
+            covered[f.fix().index()] = triangle_covered(&p, &r, tol);
+        }
+    }
+    let mut parent: Vec<u32> = (0..nf as u32).collect();
+    for e in tri.undirected_edges() {
+        if blocked[e.fix().index()] {
+            continue;
+        }
+        let d = e.as_directed();
+        let (f1, f2) = (d.face().fix().index(), d.rev().face().fix().index());
+        if !covered[f1] && !covered[f2] {
+            union(&mut parent, f1 as u32, f2 as u32);
+        }
+    }
+    // Compact component ids: the outer face's component is 0.
+    let mut comp = vec![u32::MAX; nf];
+    let mut root_id = vec![u32::MAX; nf];
+    let mut n_comps = 0u32;
+    for f in 0..nf {
+        if covered[f] {
+            continue;
+        }
+        let r = find(&mut parent, f as u32) as usize;
+        if root_id[r] == u32::MAX {
+            root_id[r] = n_comps;
+            n_comps += 1;
+        }
+        comp[f] = root_id[r];
+    }
+    Ok(Built {
+        tri,
+        covered,
+        blocked,
+        comp,
+        n_comps,
+        centres,
+    })
+}
+
+impl Built {
+    /// The compact record the solution keeps.
+    pub fn free(&self) -> SliceFree {
+        let mut triangles = Vec::new();
+        let mut n_covered = 0;
+        for f in self.tri.inner_faces() {
+            let i = f.fix().index();
+            if self.covered[i] {
+                n_covered += 1;
+                continue;
+            }
+            let v = f.vertices();
+            triangles.push(FreeTriangle {
+                p: [0, 1, 2].map(|k| [v[k].data().pos.x, v[k].data().pos.y]),
+                rad: [0, 1, 2].map(|k| v[k].data().rad),
+                comp: self.comp[i],
+            });
+        }
+        SliceFree {
+            all_triangles: self.tri.num_inner_faces(),
+            covered: n_covered,
+            triangles,
+            hull: self.hull(),
+            n_comps: self.n_comps,
+            centres: self.centres,
+            degenerate_discs: if self.tri.num_inner_faces() == 0 {
+                self.tri
+                    .vertices()
+                    .map(|v| Disc::new(v.data().pos.x, v.data().pos.y, v.data().rad))
+                    .collect()
+            } else {
+                Vec::new()
+            },
+        }
+    }
+
+    fn hull(&self) -> Vec<[f64; 2]> {
+        if self.tri.num_inner_faces() == 0 {
+            return Vec::new();
+        }
+        let mut h: Vec<[f64; 2]> = self
+            .tri
+            .convex_hull()
+            .map(|e| {
+                let p = e.from().position();
+                [p.x, p.y]
+            })
+            .collect();
+        let area: f64 = (0..h.len())
+            .map(|i| {
+                let (a, b) = (h[i], h[(i + 1) % h.len()]);
+                a[0] * b[1] - a[1] * b[0]
+            })
+            .sum();
+        if area < 0.0 {
+            h.reverse();
+        }
+        h
+    }
+
+    /// The full record, for checking and rendering.
+    pub fn cells(&self) -> SliceCells {
+        let discs: Vec<Disc> = self
+            .tri
+            .vertices()
+            .map(|v| Disc::new(v.data().pos.x, v.data().pos.y, v.data().rad))
+            .collect();
+        let mut face_row = vec![usize::MAX; self.tri.num_all_faces()];
+        let mut triangles = Vec::new();
+        let mut covered = Vec::new();
+        let mut triangle_comp = Vec::new();
+        for f in self.tri.inner_faces() {
+            let i = f.fix().index();
+            face_row[i] = triangles.len();
+            triangles.push(f.vertices().map(|v| v.fix().index()));
+            covered.push(self.covered[i]);
+            triangle_comp.push(if self.covered[i] { None } else { Some(self.comp[i]) });
+        }
+        let edges = self
+            .tri
+            .undirected_edges()
+            .map(|e| {
+                let [a, b] = e.vertices();
+                let d = e.as_directed();
+                let side = |f: usize| if f == 0 { None } else { Some(face_row[f]) };
+                SliceEdge {
+                    a: a.fix().index(),
+                    b: b.fix().index(),
+                    blocked: self.blocked[e.fix().index()],
+                    faces: [
+                        side(d.face().fix().index()),
+                        side(d.rev().face().fix().index()),
+                    ],
+                }
+            })
+            .collect();
+        SliceCells {
+            discs,
+            triangles,
+            covered,
+            triangle_comp,
+            edges,
+            n_comps: self.n_comps,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn blocked_edge_rule() {
+        assert!(edge_blocked([0.0, 0.0], 1.0, [1.9, 0.0], 1.0, 1e-9));
+        assert!(!edge_blocked([0.0, 0.0], 1.0, [2.0, 0.0], 1.0, 1e-9));
+        assert!(!edge_blocked([0.0, 0.0], 0.0, [0.0, 0.0], 0.0, 1e-9));
+    }
+
+    #[test]
+    fn equal_radius_triangle_rule() {
+        // Equilateral, side 1: circumradius 1/sqrt(3) = 0.577.
+        let p = [[0.0, 0.0], [1.0, 0.0], [0.5, 3f64.sqrt() / 2.0]];
+        assert!(triangle_covered(&p, &[0.58; 3], 1e-9));
+        assert!(!triangle_covered(&p, &[0.57; 3], 1e-9));
+    }
+
+    #[test]
+    fn general_rule_agrees_with_sampling() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let mut covered_count = 0;
+        for _ in 0..3000 {
+            let p = [0, 1, 2].map(|_| [rng.random_range(0.0..3.0), rng.random_range(0.0..3.0)]);
+            let r = [0, 1, 2].map(|_| rng.random_range(0.3..2.5));
+            let claim = general_covered(&p, &r, 1e-9);
+            // Dense barycentric sampling: a claimed cover must contain every sample.
+            let mut all_in = true;
+            let n = 40;
+            for i in 0..=n {
+                for j in 0..=(n - i) {
+                    let (a, b) = (i as f64 / n as f64, j as f64 / n as f64);
+                    let c = 1.0 - a - b;
+                    let x = [
+                        a * p[0][0] + b * p[1][0] + c * p[2][0],
+                        a * p[0][1] + b * p[1][1] + c * p[2][1],
+                    ];
+                    let inside = (0..3).any(|k| {
+                        (x[0] - p[k][0]).hypot(x[1] - p[k][1]) < r[k]
+                    });
+                    all_in &= inside;
+                }
+            }
+            if claim {
+                covered_count += 1;
+                assert!(all_in, "claimed covered but a sample is free: {p:?} {r:?}");
+            }
+        }
+        assert!(covered_count > 100, "rule too weak to be tested: {covered_count}");
+    }
+
+    #[test]
+    fn duplicates_keep_largest_radius() {
+        let d = merge_duplicates(vec![
+            Disc::new(1.0, 1.0, 0.5),
+            Disc::new(0.0, 0.0, 1.0),
+            Disc::new(1.0, 1.0, 2.0),
+        ]);
+        assert_eq!(d.len(), 2);
+        assert!(d.iter().any(|x| x.x == 1.0 && x.r == 2.0));
+    }
+}

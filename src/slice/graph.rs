@@ -1,0 +1,197 @@
+//! The connectivity graph across slices (METHOD.md section 2, step 5; Varava et al.): component
+//! A of slice k and B of slice k + 1 are joined iff their regions (closed unions of free
+//! triangles; the outer face is the complement of the open convex hull) intersect. The
+//! intersection tests are exact (`robust::orient2d`) on closed sets, so touching counts as
+//! overlap: the graph may over-connect, never under-connect.
+
+use super::cells::{FreeTriangle, SliceFree};
+use robust::{orient2d, Coord};
+use rstar::primitives::{GeomWithData, Rectangle};
+use rstar::{RTree, AABB};
+
+/// An R-tree entry: a free triangle's bounding box and its index in the slice.
+pub type TriEntry = GeomWithData<Rectangle<[f64; 2]>, u32>;
+
+#[inline]
+fn c(p: [f64; 2]) -> Coord<f64> {
+    Coord { x: p[0], y: p[1] }
+}
+
+#[inline]
+pub(crate) fn orient(a: [f64; 2], b: [f64; 2], p: [f64; 2]) -> f64 {
+    orient2d(c(a), c(b), c(p))
+}
+
+/// Bounding box of a triangle.
+pub fn tri_box(t: &[[f64; 2]; 3]) -> ([f64; 2], [f64; 2]) {
+    let lo = [
+        t[0][0].min(t[1][0]).min(t[2][0]),
+        t[0][1].min(t[1][1]).min(t[2][1]),
+    ];
+    let hi = [
+        t[0][0].max(t[1][0]).max(t[2][0]),
+        t[0][1].max(t[1][1]).max(t[2][1]),
+    ];
+    (lo, hi)
+}
+
+/// The R-tree of a slice's free triangles.
+pub fn triangle_tree(slice: &SliceFree) -> RTree<TriEntry> {
+    let entries: Vec<TriEntry> = slice
+        .triangles
+        .iter()
+        .enumerate()
+        .map(|(i, t)| {
+            let (lo, hi) = tri_box(&t.p);
+            GeomWithData::new(Rectangle::from_corners(lo, hi), i as u32)
+        })
+        .collect();
+    RTree::bulk_load(entries)
+}
+
+/// Whether some edge of `a` (counter-clockwise) has every vertex of `b` strictly outside.
+fn separated_by_edge_of(a: &[[f64; 2]; 3], b: &[[f64; 2]; 3]) -> bool {
+    (0..3).any(|i| {
+        let (p, q) = (a[i], a[(i + 1) % 3]);
+        b.iter().all(|&v| orient(p, q, v) < 0.0)
+    })
+}
+
+/// Closed counter-clockwise triangles intersect. Exact: two disjoint convex polygons are
+/// separated by the supporting line of an edge of one of them (their Minkowski difference has
+/// only edges parallel to theirs).
+pub fn triangles_overlap(a: &[[f64; 2]; 3], b: &[[f64; 2]; 3]) -> bool {
+    !(separated_by_edge_of(a, b) || separated_by_edge_of(b, a))
+}
+
+/// The closed triangle lies in the open interior of the counter-clockwise convex `hull`
+/// (i.e. it misses the closed outer region). An empty hull has an empty interior.
+pub fn inside_open_hull(t: &[[f64; 2]; 3], hull: &[[f64; 2]]) -> bool {
+    if hull.len() < 3 {
+        return false;
+    }
+    t.iter().all(|&v| {
+        (0..hull.len()).all(|i| orient(hull[i], hull[(i + 1) % hull.len()], v) > 0.0)
+    })
+}
+
+/// Normalises a triangle to counter-clockwise order.
+pub fn ccw(mut t: FreeTriangle) -> FreeTriangle {
+    if orient(t.p[0], t.p[1], t.p[2]) < 0.0 {
+        t.p.swap(1, 2);
+        t.rad.swap(1, 2);
+    }
+    t
+}
+
+struct Local {
+    parent: Vec<u32>,
+}
+
+impl Local {
+    fn find(&mut self, mut x: u32) -> u32 {
+        while self.parent[x as usize] != x {
+            let g = self.parent[self.parent[x as usize] as usize];
+            self.parent[x as usize] = g;
+            x = g;
+        }
+        x
+    }
+    fn union(&mut self, a: u32, b: u32) -> bool {
+        let (ra, rb) = (self.find(a), self.find(b));
+        if ra == rb {
+            return false;
+        }
+        self.parent[ra as usize] = rb;
+        true
+    }
+}
+
+/// Overlaps between the components of two adjacent slices `k` and `l`: the joins found, as
+/// pairs of local vertex ids where `0..n_k` are slice k's components, `n_k..n_k + n_l` slice
+/// l's, and `n_k + n_l` is infinity. Pairs already joined (through earlier joins of this pair
+/// of slices) are skipped.
+pub fn slice_pair_joins(
+    k: &SliceFree,
+    tree_k: &RTree<TriEntry>,
+    l: &SliceFree,
+    tree_l: &RTree<TriEntry>,
+) -> Vec<(u32, u32)> {
+    let nk = k.n_comps;
+    let nl = l.n_comps;
+    let inf = nk + nl;
+    let mut uf = Local {
+        parent: (0..=inf).collect(),
+    };
+    // Each slice's component 0 holds its outer face, which is infinity.
+    uf.union(0, inf);
+    uf.union(nk, inf);
+    let mut joins = Vec::new();
+    // One direction: triangles of `a` against triangles and outer face of `b`.
+    let mut sweep = |a: &SliceFree, oa: u32, b: &SliceFree, tree_b: &RTree<TriEntry>, ob: u32,
+                     uf: &mut Local,
+                     check_triangles: bool| {
+        for t in &a.triangles {
+            let va = oa + t.comp;
+            if uf.find(va) != uf.find(inf) && !inside_open_hull(&t.p, &b.hull) {
+                uf.union(va, inf);
+                joins.push((va, inf));
+            }
+            if !check_triangles {
+                continue;
+            }
+            let (lo, hi) = tri_box(&t.p);
+            let env = AABB::from_corners(lo, hi);
+            for e in tree_b.locate_in_envelope_intersecting(&env) {
+                let u = &b.triangles[e.data as usize];
+                let vb = ob + u.comp;
+                if uf.find(va) == uf.find(vb) {
+                    continue;
+                }
+                if triangles_overlap(&t.p, &u.p) {
+                    uf.union(va, vb);
+                    joins.push((va, vb));
+                }
+            }
+        }
+    };
+    sweep(k, 0, l, tree_l, nk, &mut uf, true);
+    sweep(l, nk, k, tree_k, 0, &mut uf, false);
+    joins
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn overlap_is_closed_and_exact() {
+        let a = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]];
+        // Shares only the vertex (1, 0).
+        let b = [[1.0, 0.0], [2.0, 0.0], [2.0, 1.0]];
+        assert!(triangles_overlap(&a, &b));
+        // Shares the hypotenuse.
+        let c = [[1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+        assert!(triangles_overlap(&a, &c));
+        // Just apart.
+        let d = [[1.0 + 1e-12, 0.0], [2.0, 0.0], [2.0, 1.0]];
+        assert!(!triangles_overlap(&a, &d));
+        // One inside the other.
+        let e = [[0.1, 0.1], [0.2, 0.1], [0.1, 0.2]];
+        assert!(triangles_overlap(&a, &e) && triangles_overlap(&e, &a));
+        // Tips pointing at each other with a gap: separated by an edge's line.
+        let f = [[0.0, 0.0], [-1.0, -0.1], [-1.0, 0.1]];
+        let g = [[0.01, 0.0], [2.0, 5.0], [2.0, -5.0]];
+        let g = ccw(FreeTriangle { p: g, rad: [0.0; 3], comp: 0 }).p;
+        let f = ccw(FreeTriangle { p: f, rad: [0.0; 3], comp: 0 }).p;
+        assert!(!triangles_overlap(&f, &g));
+    }
+
+    #[test]
+    fn hull_interior_is_open() {
+        let hull = [[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [0.0, 4.0]];
+        assert!(inside_open_hull(&[[1.0, 1.0], [2.0, 1.0], [1.0, 2.0]], &hull));
+        assert!(!inside_open_hull(&[[0.0, 1.0], [2.0, 1.0], [1.0, 2.0]], &hull));
+        assert!(!inside_open_hull(&[[1.0, 1.0], [2.0, 1.0], [1.0, 2.0]], &[]));
+    }
+}

@@ -1,0 +1,256 @@
+//! The built slice approximation: locating configurations, components, volume bounds, and the
+//! per-slice views for rendering and checking.
+
+use super::cells::{build_cells, merge_duplicates, SliceCells, SliceFree};
+use super::graph::{orient, TriEntry};
+use super::partition::Partition;
+use super::volume::SliceGeometry;
+use crate::collision::BallModel;
+use crate::error::Result;
+use crate::geometry::{wrap_angle, Disc, Pose};
+use crate::method::{ComponentInfo, Location, Solution, VolumeBounds};
+use rstar::{RTree, AABB};
+use serde::Serialize;
+use std::sync::OnceLock;
+
+/// The slice method's solution: every slice's free triangles and the connectivity graph.
+pub struct SliceSolution {
+    pub(crate) partition: Partition,
+    pub(crate) slices: Vec<SliceFree>,
+    pub(crate) trees: Vec<RTree<TriEntry>>,
+    /// Global component of slice k's local component c: `global[offsets[k] + c]`.
+    pub(crate) offsets: Vec<usize>,
+    pub(crate) global: Vec<usize>,
+    pub(crate) n_components: usize,
+    /// The component of infinity (every slice's outer face).
+    pub(crate) infinity: usize,
+    pub(crate) obstacles: Vec<Disc>,
+    pub(crate) object: Vec<Disc>,
+    pub(crate) tol: f64,
+    pub(crate) volume_depth: u32,
+    pub(crate) timings: Vec<(String, f64)>,
+    pub(crate) ball: OnceLock<BallModel>,
+    pub(crate) grid: Option<super::prune::DepthGrid>,
+    pub(crate) prune_margin: f64,
+}
+
+/// One free triangle of a slice view, with its graph component.
+#[derive(Clone, Debug, Serialize)]
+pub struct ViewTriangle {
+    pub p: [[f64; 2]; 3],
+    pub component: usize,
+}
+
+/// What a slice looks like: for rendering.
+#[derive(Clone, Debug, Serialize)]
+pub struct SliceView {
+    pub slice: usize,
+    /// Core orientation and the slice's orientation interval.
+    pub phi: f64,
+    pub lo: f64,
+    pub hi: f64,
+    pub shrink: f64,
+    /// The slice's collision discs (duplicate centres merged).
+    pub discs: Vec<Disc>,
+    pub free_triangles: Vec<ViewTriangle>,
+    /// Convex hull of the disc centres (counter-clockwise; empty when degenerate): outside it
+    /// is the outer face, which belongs to `infinity`.
+    pub hull: Vec<[f64; 2]>,
+    pub infinity: usize,
+}
+
+impl SliceSolution {
+    pub fn partition(&self) -> &Partition {
+        &self.partition
+    }
+
+    pub fn slice_count(&self) -> usize {
+        self.slices.len()
+    }
+
+    pub fn component_count(&self) -> usize {
+        self.n_components
+    }
+
+    pub fn infinity(&self) -> usize {
+        self.infinity
+    }
+
+    /// Global component of local component `c` of slice `k`.
+    pub fn global_component(&self, k: usize, c: u32) -> usize {
+        self.global[self.offsets[k] + c as usize]
+    }
+
+    /// The compact record of slice `k` (free triangles with local components, hull).
+    pub fn slice_free(&self, k: usize) -> &SliceFree {
+        &self.slices[k]
+    }
+
+    fn raw_discs(&self, k: usize) -> Vec<Disc> {
+        super::slice_discs(
+            &self.obstacles,
+            &self.object,
+            self.partition.slices[k].phi,
+            self.partition.shrink,
+            self.grid.as_ref(),
+            self.prune_margin,
+        )
+    }
+
+    /// The collision discs of slice `k` as triangulated (pruned, duplicates merged).
+    pub fn slice_discs(&self, k: usize) -> Vec<Disc> {
+        merge_duplicates(self.raw_discs(k))
+    }
+
+    /// Rebuilds slice `k` in full (every triangle and edge), for checking and rendering.
+    pub fn slice_cells(&self, k: usize) -> Result<SliceCells> {
+        Ok(build_cells(self.raw_discs(k), self.tol)?.cells())
+    }
+
+    /// The view of the slice containing `theta`.
+    pub fn slice_view(&self, theta: f64) -> SliceView {
+        let k = self.partition.slice_of(theta);
+        let sl = self.partition.slices[k];
+        let free = &self.slices[k];
+        SliceView {
+            slice: k,
+            phi: sl.phi,
+            lo: sl.lo,
+            hi: sl.hi,
+            shrink: self.partition.shrink,
+            discs: self.slice_discs(k),
+            free_triangles: free
+                .triangles
+                .iter()
+                .map(|t| ViewTriangle {
+                    p: t.p,
+                    component: self.global_component(k, t.comp),
+                })
+                .collect(),
+            hull: free.hull.clone(),
+            infinity: self.infinity,
+        }
+    }
+
+    /// Locates `(x, y)` in slice `k`: `Some(local component)` or `None` for certain collision.
+    pub fn locate_in_slice(&self, k: usize, x: f64, y: f64) -> Option<u32> {
+        let p = [x, y];
+        let free = &self.slices[k];
+        let env = AABB::from_point(p);
+        let mut found = None;
+        for e in self.trees[k].locate_in_envelope_intersecting(&env) {
+            let t = &free.triangles[e.data as usize];
+            // Inside one of the triangle's collision discs (with margin): certain collision.
+            let margin = 0.25 * self.tol;
+            if (0..3).any(|i| {
+                let lim = t.rad[i] - margin;
+                lim > 0.0 && (p[0] - t.p[i][0]).powi(2) + (p[1] - t.p[i][1]).powi(2) < lim * lim
+            }) {
+                return None;
+            }
+            if found.is_none() && (0..3).all(|i| orient(t.p[i], t.p[(i + 1) % 3], p) >= 0.0) {
+                found = Some(t.comp);
+            }
+        }
+        if found.is_some() {
+            return found;
+        }
+        let margin = 0.25 * self.tol;
+        if free.degenerate_discs.iter().any(|d| {
+            let lim = d.r - margin;
+            lim > 0.0 && (p[0] - d.x).powi(2) + (p[1] - d.y).powi(2) < lim * lim
+        }) {
+            return None;
+        }
+        let h = &free.hull;
+        let inside_hull =
+            h.len() >= 3 && (0..h.len()).all(|i| orient(h[i], h[(i + 1) % h.len()], p) > 0.0);
+        if inside_hull {
+            // In the open hull but in no closed free triangle: inside a covered triangle.
+            None
+        } else {
+            Some(0)
+        }
+    }
+
+    fn ball(&self) -> &BallModel {
+        self.ball
+            .get_or_init(|| BallModel::from_discs(self.obstacles.clone(), self.object.clone()))
+    }
+}
+
+impl Solution for SliceSolution {
+    fn locate(&self, pose: &Pose) -> Location {
+        if !(pose.x.is_finite() && pose.y.is_finite() && pose.theta.is_finite()) {
+            return Location::Component(self.infinity);
+        }
+        let k = self.partition.slice_of(wrap_angle(pose.theta));
+        match self.locate_in_slice(k, pose.x, pose.y) {
+            Some(c) => Location::Component(self.global_component(k, c)),
+            None => Location::Collision,
+        }
+    }
+
+    fn component(&self, id: usize) -> ComponentInfo {
+        ComponentInfo {
+            bounded: id != self.infinity && id < self.n_components,
+        }
+    }
+
+    fn volume_bounds(&self, id: usize) -> Option<VolumeBounds> {
+        if id == self.infinity || id >= self.n_components {
+            return None;
+        }
+        let ball = self.ball();
+        let mut lower = 0.0;
+        let mut upper = 0.0;
+        for (k, free) in self.slices.iter().enumerate() {
+            let off = self.offsets[k];
+            let mine: Vec<bool> = (0..free.n_comps as usize)
+                .map(|c| self.global[off + c] == id)
+                .collect();
+            if !mine.iter().any(|&b| b) {
+                continue;
+            }
+            let sl = self.partition.slices[k];
+            let geo = SliceGeometry {
+                ball,
+                object: &self.object,
+                phi: sl.phi,
+                reach: sl.reach(),
+                shrink: self.partition.shrink,
+                tol: self.tol,
+                depth: self.volume_depth,
+            };
+            let a = geo.area_bounds(free.triangles.iter().filter(|t| mine[t.comp as usize]));
+            lower += sl.width() * a.lower;
+            upper += sl.width() * a.upper;
+        }
+        Some(VolumeBounds {
+            lower: lower * (1.0 - 1e-12),
+            upper: upper * (1.0 + 1e-12),
+        })
+    }
+
+    fn stage_timings(&self) -> Vec<(String, f64)> {
+        self.timings.clone()
+    }
+
+    fn stats(&self) -> serde_json::Value {
+        let centres: usize = self.slices.iter().map(|s| s.centres).sum();
+        let triangles: usize = self.slices.iter().map(|s| s.all_triangles).sum();
+        let covered: usize = self.slices.iter().map(|s| s.covered).sum();
+        let free: usize = self.slices.iter().map(|s| s.triangles.len()).sum();
+        let cells: usize = self.slices.iter().map(|s| s.n_comps as usize).sum();
+        serde_json::json!({
+            "slices": self.slices.len(),
+            "centres": centres,
+            "triangles": triangles,
+            "covered_triangles": covered,
+            "free_triangles": free,
+            "slice_components": cells,
+            "components": self.n_components,
+            "shrink": self.partition.shrink,
+        })
+    }
+}
