@@ -6,6 +6,9 @@ use cagebench::geometry::Pose;
 use cagebench::method::{cage_verdict, pair_verdict};
 use cagebench::solve::{method, methods, solve, SolveOptions};
 use cagebench::summary::SceneSummary;
+use cagebench::truth::{
+    find_escape, find_path, score, truth_table, Geometry, TruthOptions, WitnessOptions,
+};
 use clap::{Args, Parser, Subcommand};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -115,6 +118,39 @@ enum Command {
         /// Skip volume bounds.
         #[arg(long)]
         no_volumes: bool,
+        /// Also compute the truth table (witness paths, designed truth) and score the run.
+        #[arg(long)]
+        truth: bool,
+        /// Seed of the witness searches behind --truth.
+        #[arg(long, default_value_t = 1)]
+        truth_seed: u64,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Find a certified witness path (to a configuration, or an escape) and check it.
+    Witness {
+        scene: String,
+        #[arg(long, value_name = "X,Y,THETA")]
+        from: String,
+        #[arg(long, value_name = "X,Y,THETA", conflicts_with = "escape", required_unless_present = "escape")]
+        to: Option<String>,
+        /// Search an escape to infinity instead of a path to --to.
+        #[arg(long)]
+        escape: bool,
+        /// `ball` or `polygons` (default: polygons where the scene has them, else ball).
+        #[arg(long)]
+        geometry: Option<String>,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Wall-time budget of the search, in seconds.
+        #[arg(long, default_value_t = 5.0)]
+        max_time: f64,
+        /// Iteration budget of the search.
+        #[arg(long, default_value_t = 200_000)]
+        max_iterations: usize,
+        /// Draw the path into this SVG file.
+        #[arg(long)]
+        svg: Option<String>,
         #[arg(long)]
         json: bool,
     },
@@ -250,6 +286,8 @@ fn run(cli: Cli, out: &mut String) -> Result<()> {
             scene,
             method: margs,
             no_volumes,
+            truth,
+            truth_seed,
             json,
         } => {
             let s = load_scene(&scene)?;
@@ -260,8 +298,20 @@ fn run(cli: Cli, out: &mut String) -> Result<()> {
             };
             let run = solve(&s, m.as_ref(), &margs.given()?, &opts)?;
             let r = &run.report;
+            let scored = truth.then(|| {
+                let mut topts = TruthOptions::default();
+                topts.witness.seed = truth_seed;
+                let table = truth_table(&s, &topts);
+                let sc = score(r, &table);
+                (table, sc)
+            });
             if json {
-                return print_json(out, r);
+                let mut v = serde_json::to_value(r)?;
+                if let Some((table, sc)) = &scored {
+                    v["truth"] = serde_json::to_value(table)?;
+                    v["score"] = serde_json::to_value(sc)?;
+                }
+                return print_json(out, &v);
             }
             outln!(out, 
                 "{} on {}: {} components among the probes, {:.2} ms (build {:.2} ms)",
@@ -288,6 +338,80 @@ fn run(cli: Cli, out: &mut String) -> Result<()> {
                     c.volume_upper.map(|v| format!("{v:.1}")).unwrap_or("-".into()),
                 );
             }
+            if let Some((table, sc)) = &scored {
+                outln!(
+                    out,
+                    "  score: {} soundness violations, completeness {}, components true {}; truth table {:.0} ms",
+                    sc.soundness_violations,
+                    sc.completeness.map(|c| format!("{c:.3}")).unwrap_or("-".into()),
+                    sc.components_true.map(|c| c.to_string()).unwrap_or("-".into()),
+                    table.time_ms
+                );
+                for v in &sc.violations {
+                    outln!(out, "  VIOLATION: {v}");
+                }
+                for c in &table.conflicts {
+                    outln!(out, "  truth conflict: {c}");
+                }
+            }
+        }
+        Command::Witness {
+            scene,
+            from,
+            to,
+            escape,
+            geometry,
+            seed,
+            max_time,
+            max_iterations,
+            svg,
+            json,
+        } => {
+            let a = parse_pose(&from, "--from")?;
+            let b = to.map(|t| parse_pose(&t, "--to")).transpose()?;
+            if !(max_time.is_finite() && max_time > 0.0) {
+                bail!("--max-time {max_time}: must be a positive number of seconds");
+            }
+            let s = load_scene(&scene)?;
+            let geometry: Geometry = match geometry {
+                Some(g) => g.parse().map_err(|e| anyhow::anyhow!("--geometry: {e}"))?,
+                None if s.has_polygons() => Geometry::Polygons,
+                None => Geometry::Ball,
+            };
+            let wopts = WitnessOptions::default()
+                .with_seed(seed)
+                .with_max_time(max_time)
+                .with_max_iterations(max_iterations);
+            let result = match (escape, b) {
+                (true, _) => find_escape(&s, &a, geometry, &wopts),
+                (false, Some(b)) => find_path(&s, &a, &b, geometry, &wopts),
+                (false, None) => bail!("witness needs --to or --escape"),
+            };
+            if let Some(path) = &svg {
+                let title = format!(
+                    "{}: {} witness for the {} ({} poses, {})",
+                    s.name,
+                    if escape { "escape" } else { "path" },
+                    geometry,
+                    result.path.len(),
+                    if result.is_witness() { "checked" } else { "NOT a witness" }
+                );
+                write_file(path, &cagebench::render::render_path(&s, &result.poses(), &title))?;
+                eprintln!("wrote {path}");
+            }
+            if json {
+                return print_json(out, &result);
+            }
+            outln!(
+                out,
+                "found {}, checked {}, {} poses, {} iterations, {:.1} ms{}",
+                result.found,
+                result.checked,
+                result.path.len(),
+                result.iterations,
+                result.time_ms,
+                result.failure.as_ref().map(|f| format!(" ({f})")).unwrap_or_default()
+            );
         }
         Command::Query {
             scene,

@@ -261,3 +261,23 @@ pub fn render_slice(scene: &Scene, view: &crate::slice::SliceView) -> String {
     ));
     svg.finish()
 }
+
+/// The scene figure with a path: the reference point's trajectory and the object drawn at
+/// evenly spread poses along it.
+pub fn render_path(scene: &Scene, path: &[Pose], title: &str) -> String {
+    let mut view = scene_view(scene);
+    for p in path {
+        view.include_point(&P2::new(p.x, p.y));
+    }
+    let mut svg = Svg::new(view.grown(0.02 * view.width()), 1000.0);
+    draw_obstacles(&mut svg, scene);
+    let shown = 12usize.min(path.len());
+    for k in 0..shown {
+        let i = if shown <= 1 { 0 } else { k * (path.len() - 1) / (shown - 1) };
+        draw_object(&mut svg, scene, &path[i], PALETTE[2]);
+    }
+    let pts: Vec<P2> = path.iter().map(|p| P2::new(p.x, p.y)).collect();
+    svg.polyline(&pts, "#d62728", 1.5);
+    svg.caption(title);
+    svg.finish()
+}

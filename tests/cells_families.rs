@@ -124,7 +124,10 @@ fn no_family_is_contradicted_at_any_cell_size() {
 
 #[test]
 fn polygon_geometry_on_the_paper_scene() {
-    let (scene, report) = run("paper:R=10", &[("geometry", "polygons"), ("min_cell", "0.1")]);
+    let (scene, report) = run(
+        "paper:R=10",
+        &[("geometry", "polygons"), ("min_cell", "0.1")],
+    );
     check_against_truth(&scene, &report);
     assert_eq!(report.params["free_geometry"].to_string(), "polygons");
 }
@@ -132,7 +135,11 @@ fn polygon_geometry_on_the_paper_scene() {
 #[test]
 fn witnesses_never_contradict_the_cells() {
     use cagebench::truth::{score, table::truth_table, table::TruthOptions};
-    for (spec, m) in [("ring:gap=1.8", "0.05"), ("paper:R=4", "0.05"), ("corridor", "0.3")] {
+    for (spec, m) in [
+        ("ring:gap=1.8", "0.05"),
+        ("paper:R=4", "0.05"),
+        ("corridor", "0.3"),
+    ] {
         let (scene, report) = run(spec, &[("min_cell", m)]);
         let table = truth_table(&scene, &TruthOptions::default());
         let s = score(&report, &table);

@@ -60,7 +60,7 @@ fn gap(n: usize, ring: f64) -> f64 {
 }
 
 fn build(scene: &Scene, pairs: &[(&str, &str)], threads: usize) -> CellSolution {
-    CellMethod
+    CellMethod::default()
         .prepare_cells(scene, &given(pairs))
         .expect("prepares")
         .build_cells(threads)
@@ -137,7 +137,10 @@ fn certificates_hold_on_sampled_configurations() {
         let scene = ring_scene(n, 8.0, bar);
         let sol = build(&scene, &[("min_cell", &min_cell.to_string())], 1);
         let (full, free) = check_certificates(&scene, &sol, seed);
-        assert!(full > 20 && free > 20, "n = {n}: too few certificates ({full}, {free})");
+        assert!(
+            full > 20 && free > 20,
+            "n = {n}: too few certificates ({full}, {free})"
+        );
     }
 }
 
@@ -155,7 +158,10 @@ fn locate_collision_only_where_brute_force_collides() {
         );
         if sol.locate(&p) == Location::Collision {
             hits += 1;
-            assert!(brute_ball(&scene, &p) < 0.0, "{p:?} located in collision but free");
+            assert!(
+                brute_ball(&scene, &p) < 0.0,
+                "{p:?} located in collision but free"
+            );
         }
     }
     assert!(hits > 500, "{hits}");
@@ -169,7 +175,11 @@ fn narrow_ring_cages_the_bar() {
         let sol = build(&scene, &[("min_cell", "0.05")], 2);
         let inside = sol.locate(&scene.probe("inside").unwrap().pose);
         let outside = sol.locate(&scene.probe("outside").unwrap().pose);
-        assert_eq!(cage_verdict(&sol, inside), CageVerdict::Caged, "bar of {bar}");
+        assert_eq!(
+            cage_verdict(&sol, inside),
+            CageVerdict::Caged,
+            "bar of {bar}"
+        );
         assert_eq!(cage_verdict(&sol, outside), CageVerdict::MayEscape);
         assert_eq!(pair_verdict(inside, outside), PairVerdict::Disconnected);
         // Every rotation of the bar at the centre lies in the same caged component.
@@ -201,7 +211,10 @@ fn leaves_tile_the_box_and_volume_bounds_are_ordered() {
     let f = &sol.sub.frame;
     let box_volume = (f.max(0) - f.coord(0, 0)) * (f.max(1) - f.coord(1, 0)) * f.max(2);
     let total: f64 = sol.sub.leaves.iter().map(|l| f.volume(&l.b)).sum();
-    assert!((total - box_volume).abs() < 1e-9 * box_volume, "{total} vs {box_volume}");
+    assert!(
+        (total - box_volume).abs() < 1e-9 * box_volume,
+        "{total} vs {box_volume}"
+    );
     let full: f64 = sol
         .sub
         .leaves
@@ -212,7 +225,10 @@ fn leaves_tile_the_box_and_volume_bounds_are_ordered() {
     let mut uppers = 0.0;
     for c in 0..sol.comps.count {
         let vb = sol.volume_bounds(c).expect("every component has bounds");
-        assert!(vb.lower >= 0.0 && vb.lower <= vb.upper, "component {c}: {vb:?}");
+        assert!(
+            vb.lower >= 0.0 && vb.lower <= vb.upper,
+            "component {c}: {vb:?}"
+        );
         uppers += vb.upper;
     }
     assert!((uppers + full - box_volume).abs() < 1e-9 * box_volume);
@@ -237,7 +253,10 @@ fn finer_cells_never_lose_a_cage() {
     let scene = ring_scene(17, 8.0, 3);
     let inside = scene.probe("inside").unwrap().pose;
     let fine = build(&scene, &[("min_cell", "0.05")], 2);
-    assert_eq!(cage_verdict(&fine, fine.locate(&inside)), CageVerdict::Caged);
+    assert_eq!(
+        cage_verdict(&fine, fine.locate(&inside)),
+        CageVerdict::Caged
+    );
     for m in ["0.8", "0.4", "0.2"] {
         let s = build(&scene, &[("min_cell", m)], 2);
         let (full, free, mixed) = s.label_counts();
@@ -248,8 +267,11 @@ fn finer_cells_never_lose_a_cage() {
 #[test]
 fn max_cells_is_a_clear_refusal() {
     let scene = ring_scene(17, 8.0, 3);
-    let p = CellMethod
-        .prepare_cells(&scene, &given(&[("max_cells", "5000"), ("min_cell", "0.05")]))
+    let p = CellMethod::default()
+        .prepare_cells(
+            &scene,
+            &given(&[("max_cells", "5000"), ("min_cell", "0.05")]),
+        )
         .unwrap();
     match p.build_cells(1) {
         Err(Error::Refused { reason, scene, .. }) => {
@@ -265,7 +287,7 @@ fn max_cells_is_a_clear_refusal() {
 fn unknown_parameter_error_names_the_key() {
     use cagebench::method::Method;
     let scene = ring_scene(17, 8.0, 3);
-    let e = CellMethod
+    let e = CellMethod::default()
         .prepare(&scene, &given(&[("cell_size", "1")]))
         .err()
         .expect("unknown key")
@@ -341,15 +363,27 @@ fn polygon_geometry_free_leaves_are_really_free() {
             continue;
         }
         for p in poses_in(&sol, leaf, &mut rng, 4) {
-            assert!(!brute_polygons_collide(&scene, &p), "FREE leaf collides at {p:?}");
+            assert!(
+                !brute_polygons_collide(&scene, &p),
+                "FREE leaf collides at {p:?}"
+            );
         }
         checked += 1;
     }
     assert!(checked > 20, "{checked}");
     // FULL leaves collide for the polygons too (ball collision is real collision).
-    for leaf in sol.sub.leaves.iter().filter(|l| l.label == Label::Full).take(300) {
+    for leaf in sol
+        .sub
+        .leaves
+        .iter()
+        .filter(|l| l.label == Label::Full)
+        .take(300)
+    {
         for p in poses_in(&sol, leaf, &mut rng, 2) {
-            assert!(brute_polygons_collide(&scene, &p), "FULL leaf free at {p:?}");
+            assert!(
+                brute_polygons_collide(&scene, &p),
+                "FULL leaf free at {p:?}"
+            );
         }
     }
     // The object (2 wide) cannot pass the door (1 wide).

@@ -4,12 +4,12 @@
 
 mod harness_common;
 
+use cagebench::harness::case::Shard;
 use cagebench::harness::compare::{compare_with, CompareOptions};
 use cagebench::harness::merge::merge;
 use cagebench::harness::rows::{read_meta, Results, RunRow, PAIRS, RUNS};
 use cagebench::harness::run::{run_suite_with, select_cases, ProgressMode, RunOptions};
 use cagebench::harness::suite::load_suite;
-use cagebench::harness::case::Shard;
 use cagebench::harness::table::{table, Format};
 use harness_common::{registry, write_suite, DELTA, SUITE};
 use std::path::Path;
@@ -51,7 +51,10 @@ fn run_writes_every_output_and_they_parse() {
     let suite = write_suite(tmp.path(), "s", SUITE);
     let out = tmp.path().join("out");
     let s = run_suite_with(&opts(&suite, &out), &registry()).unwrap();
-    assert_eq!((s.cases_total, s.cases_run, s.runs_written, s.cases_failed), (12, 12, 36, 0));
+    assert_eq!(
+        (s.cases_total, s.cases_run, s.runs_written, s.cases_failed),
+        (12, 12, 36, 0)
+    );
     let r = Results::load(&out).unwrap();
     assert_eq!(r.runs.len(), 36);
     assert_eq!(r.pairs.len(), 36 * 3);
@@ -75,10 +78,19 @@ fn run_writes_every_output_and_they_parse() {
         assert_eq!(x.pairs_disconnected, Some(if split { 2 } else { 0 }));
     }
     // The scene seed is shared by every method on the scene.
-    let r15: Vec<&RunRow> = r.runs.iter().filter(|x| x.scene_param("R").as_deref() == Some("15")).collect();
-    assert!(r15.iter().all(|x| x.scene_param("seed") == r15[0].scene_param("seed")));
+    let r15: Vec<&RunRow> = r
+        .runs
+        .iter()
+        .filter(|x| x.scene_param("R").as_deref() == Some("15"))
+        .collect();
+    assert!(r15
+        .iter()
+        .all(|x| x.scene_param("seed") == r15[0].scene_param("seed")));
     let a1b1 = r.pairs.iter().find(|p| p.a == "a1" && p.b == "b1").unwrap();
-    assert_eq!((a1b1.region_a.as_str(), a1b1.designed.as_str()), ("a", "disconnected"));
+    assert_eq!(
+        (a1b1.region_a.as_str(), a1b1.designed.as_str()),
+        ("a", "disconnected")
+    );
     let bounded = r.components.iter().find(|c| c.bounded).unwrap();
     assert_eq!(bounded.regions, "a");
     assert_eq!(bounded.volume_lower, Some(100.0));
@@ -95,18 +107,30 @@ fn run_writes_every_output_and_they_parse() {
     assert!(t1.contains("| 0.30 r | 2 c.; "), "{t1}");
     assert!(t1.contains("| 0.40 r | 1 c.; "), "{t1}");
     let t2 = table("table2", &out, Format::Csv).unwrap();
-    assert!(t2.contains("component a") && t2.contains("[100.0, 170.0]"), "{t2}");
+    assert!(
+        t2.contains("component a") && t2.contains("[100.0, 170.0]"),
+        "{t2}"
+    );
     let tm = table("methods", &out, Format::Latex).unwrap();
-    assert!(tm.contains("\\begin{tabular}") && tm.contains("mock cut=50 eps\\_frac=0.30"), "{tm}");
+    assert!(
+        tm.contains("\\begin{tabular}") && tm.contains("mock cut=50 eps\\_frac=0.30"),
+        "{tm}"
+    );
     // The scene parameters are the resolved ones (defaults included): kappa = -1 everywhere.
     let td = table("delta", &out, Format::Markdown).unwrap();
     assert!(td.contains("| -1 | proved | proved |"), "{td}");
-    assert!(table("nosuch", &out, Format::Markdown).unwrap_err().to_string().contains("nosuch"));
+    assert!(table("nosuch", &out, Format::Markdown)
+        .unwrap_err()
+        .to_string()
+        .contains("nosuch"));
     for name in ["time-eps", "components-eps", "volume-eps"] {
         let svg = tmp.path().join(format!("{name}.svg"));
         cagebench::harness::plot::plot(name, &out, &svg).unwrap();
         let text = std::fs::read_to_string(&svg).unwrap();
-        assert!(text.starts_with("<svg") && text.contains("eps (fraction"), "{name}");
+        assert!(
+            text.starts_with("<svg") && text.contains("eps (fraction"),
+            "{name}"
+        );
     }
 }
 
@@ -117,7 +141,9 @@ fn a_full_folder_is_not_replaced_without_force() {
     let out = tmp.path().join("out");
     run_suite_with(&opts(&suite, &out), &registry()).unwrap();
     let before = std::fs::read(out.join(RUNS)).unwrap();
-    let e = run_suite_with(&opts(&suite, &out), &registry()).unwrap_err().to_string();
+    let e = run_suite_with(&opts(&suite, &out), &registry())
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("not empty") && e.contains("--force"), "{e}");
     assert_eq!(std::fs::read(out.join(RUNS)).unwrap(), before);
     std::fs::write(out.join("notes.txt"), "mine").unwrap();
@@ -126,7 +152,10 @@ fn a_full_folder_is_not_replaced_without_force() {
     let s = run_suite_with(&o, &registry()).unwrap();
     assert_eq!(s.cases_run, 12);
     assert_eq!(Results::load(&out).unwrap().runs.len(), 36);
-    assert_eq!(std::fs::read_to_string(out.join("notes.txt")).unwrap(), "mine");
+    assert_eq!(
+        std::fs::read_to_string(out.join("notes.txt")).unwrap(),
+        "mine"
+    );
 }
 
 #[test]
@@ -146,7 +175,10 @@ fn resume_after_an_interruption_equals_a_full_run() {
     let r = Results::load(&part).unwrap();
     let mut pairs = std::fs::read_to_string(part.join(PAIRS)).unwrap();
     let dangling = r.pairs[0].clone();
-    pairs.push_str(&format!("other-case,0,{},{},a,b,unknown,,\n", dangling.a, dangling.b));
+    pairs.push_str(&format!(
+        "other-case,0,{},{},a,b,unknown,,\n",
+        dangling.a, dangling.b
+    ));
     std::fs::write(part.join(PAIRS), pairs).unwrap();
     let mut runs = std::fs::read_to_string(part.join(RUNS)).unwrap();
     runs.push_str("mock_R=4__mock_cut=50_eps_frac=0.30__");
@@ -164,7 +196,11 @@ fn resume_after_an_interruption_equals_a_full_run() {
     assert_eq!(read_meta(&part).unwrap().resumed_at.len(), 2);
 
     // A different suite in the same folder is refused.
-    let other = write_suite(tmp.path(), "s", &SUITE.replace("repeats = 3", "repeats = 2"));
+    let other = write_suite(
+        tmp.path(),
+        "s",
+        &SUITE.replace("repeats = 3", "repeats = 2"),
+    );
     let mut o = opts(&other, &part);
     o.resume = true;
     let e = run_suite_with(&o, &registry()).unwrap_err().to_string();
@@ -199,15 +235,26 @@ fn shards_merge_to_the_single_run() {
     }
     same(&a, &b);
     assert_eq!(read_meta(&merged).unwrap().merged_from.len(), 2);
-    assert!(merge(&dirs, &merged, false).unwrap_err().to_string().contains("not empty"));
+    assert!(merge(&dirs, &merged, false)
+        .unwrap_err()
+        .to_string()
+        .contains("not empty"));
     // Shards of different suites do not merge.
     let mut meta = read_meta(&dirs[1]).unwrap();
     meta.suite_hash = "0000000000000000".into();
     cagebench::harness::rows::write_meta(&dirs[1], &meta).unwrap();
-    let e = merge(&dirs, &tmp.path().join("m2"), false).unwrap_err().to_string();
+    let e = merge(&dirs, &tmp.path().join("m2"), false)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("suite_hash"), "{e}");
     // The same shard twice does not merge.
-    let e = merge(&[dirs[0].clone(), dirs[0].clone()], &tmp.path().join("m3"), false).unwrap_err().to_string();
+    let e = merge(
+        &[dirs[0].clone(), dirs[0].clone()],
+        &tmp.path().join("m3"),
+        false,
+    )
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("twice"), "{e}");
 }
 
@@ -263,11 +310,18 @@ fn compare_catches_each_kind_of_regression() {
     let first = |r: &Results| r.runs[0].case_id.clone();
     type Edit = Box<dyn Fn(&mut Results)>;
     let kinds: Vec<(&str, Edit)> = vec![
-        ("soundness", Box::new(|r: &mut Results| r.runs[3].soundness_violations = Some(1))),
+        (
+            "soundness",
+            Box::new(|r: &mut Results| r.runs[3].soundness_violations = Some(1)),
+        ),
         (
             "soundness",
             Box::new(|r: &mut Results| {
-                let p = r.pairs.iter_mut().find(|p| p.designed == "connected").unwrap();
+                let p = r
+                    .pairs
+                    .iter_mut()
+                    .find(|p| p.designed == "connected")
+                    .unwrap();
                 p.verdict = "disconnected".into();
             }),
         ),
@@ -290,7 +344,11 @@ fn compare_catches_each_kind_of_regression() {
         (
             "proofs",
             Box::new(|r: &mut Results| {
-                let p = r.pairs.iter_mut().find(|p| p.verdict == "disconnected").unwrap();
+                let p = r
+                    .pairs
+                    .iter_mut()
+                    .find(|p| p.verdict == "disconnected")
+                    .unwrap();
                 p.verdict = "unknown".into();
             }),
         ),
@@ -318,13 +376,25 @@ fn compare_catches_each_kind_of_regression() {
         }
     });
     for (i, (kind, edit)) in kinds.into_iter().enumerate() {
-        let reference = if kind == "completeness" { &base_c } else { &base };
+        let reference = if kind == "completeness" {
+            &base_c
+        } else {
+            &base
+        };
         let new = tmp.path().join(format!("bad{i}"));
         doctored(reference, &new, edit);
         let c = compare_with(reference, &new, &o).unwrap();
         assert!(!c.ok, "{kind}: {}", c.markdown);
-        assert!(c.regressions.iter().any(|r| r.check == kind), "{kind}: {:?}", c.regressions);
-        assert!(c.markdown.contains("**FAIL**") && c.markdown.contains(kind), "{}", c.markdown);
+        assert!(
+            c.regressions.iter().any(|r| r.check == kind),
+            "{kind}: {:?}",
+            c.regressions
+        );
+        assert!(
+            c.markdown.contains("**FAIL**") && c.markdown.contains(kind),
+            "{}",
+            c.markdown
+        );
     }
 }
 
@@ -339,7 +409,13 @@ fn a_real_injected_soundness_bug_is_caught() {
     run_suite_with(&opts(&bad, &b), &registry()).unwrap();
     let c = compare_with(&a, &b, &CompareOptions::default()).unwrap();
     assert!(!c.ok);
-    assert!(c.regressions.iter().any(|r| r.check == "soundness" && r.new.contains("a1-a2")), "{}", c.markdown);
+    assert!(
+        c.regressions
+            .iter()
+            .any(|r| r.check == "soundness" && r.new.contains("a1-a2")),
+        "{}",
+        c.markdown
+    );
 }
 
 #[test]
@@ -360,7 +436,10 @@ fn delta_sweep_runs_in_parallel_and_tables_against_the_theory() {
     assert!(t.contains("| -1 | proved | proved | no |"), "{t}");
     assert!(t.contains("| -0.5 | proved | no | no |"), "{t}");
     assert!(t.contains("| 0.5 | no | no | no |"), "{t}");
-    assert!(t.contains("| theory: proved below kappa | -0.4000 | -0.8000 | -1.200 |"), "{t}");
+    assert!(
+        t.contains("| theory: proved below kappa | -0.4000 | -0.8000 | -1.200 |"),
+        "{t}"
+    );
     let svg = tmp.path().join("delta.svg");
     cagebench::harness::plot::plot("delta", &out, &svg).unwrap();
     assert!(std::fs::read_to_string(&svg).unwrap().contains("theory"));
@@ -390,25 +469,65 @@ fn suite_errors_name_file_field_and_value() {
     let check = |text: &str| {
         let p = write_suite(tmp.path(), "e", text);
         let s = load_suite(&p).unwrap();
-        select_cases(&s, &reg, Some(Shard::parse("1/1").unwrap()), &[]).unwrap_err().to_string()
+        select_cases(&s, &reg, Some(Shard::parse("1/1").unwrap()), &[])
+            .unwrap_err()
+            .to_string()
     };
     let e = check("name = \"e\"\n[[scene]]\nfamily = \"nosuch\"\n[[method]]\nname = \"mock\"\n");
-    assert!(e.contains("e.toml") && e.contains("scene[0].family") && e.contains("nosuch") && e.contains("mock"), "{e}");
+    assert!(
+        e.contains("e.toml")
+            && e.contains("scene[0].family")
+            && e.contains("nosuch")
+            && e.contains("mock"),
+        "{e}"
+    );
     let e = check("name = \"e\"\n[[scene]]\nfamily = \"mock\"\ngrid = { W = [\"1\"] }\n[[method]]\nname = \"mock\"\n");
     assert!(e.contains("scene[0].grid.W") && e.contains("kappa"), "{e}");
     let e = check("name = \"e\"\n[[scene]]\nfamily = \"mock\"\n[[method]]\nname = \"other\"\n");
     assert!(e.contains("method[0].name") && e.contains("other"), "{e}");
     let e = check("name = \"e\"\n[[scene]]\nfamily = \"mock\"\n[[method]]\nname = \"mock\"\nparams = { eps = \"1\" }\n");
-    assert!(e.contains("method[0].params.eps") && e.contains("cut"), "{e}");
+    assert!(
+        e.contains("method[0].params.eps") && e.contains("cut"),
+        "{e}"
+    );
     // Two entries giving the same case.
     let e = check("name = \"e\"\n[[scene]]\nfamily = \"mock\"\n[[scene]]\nfamily = \"mock\"\n[[method]]\nname = \"mock\"\n");
     assert!(e.contains("same case"), "{e}");
     // Case ids are stable: the same suite expands to the same ids, and an unrelated entry
     // does not change them.
     let p = write_suite(tmp.path(), "ok", SUITE);
-    let a = select_cases(&load_suite(&p).unwrap(), &reg, Some(Shard::parse("1/1").unwrap()), &[]).unwrap().0;
-    let p2 = write_suite(tmp.path(), "ok2", &SUITE.replace("name = \"mock-suite\"", "name = \"other\"\ndescription = \"x\""));
-    let b = select_cases(&load_suite(&p2).unwrap(), &reg, Some(Shard::parse("1/1").unwrap()), &[]).unwrap().0;
-    assert_eq!(a.iter().map(|c| &c.id).collect::<Vec<_>>(), b.iter().map(|c| &c.id).collect::<Vec<_>>());
-    assert!(a[0].id.starts_with("mock_R=15__mock_cut=50_eps_frac=0.30__"), "{}", a[0].id);
+    let a = select_cases(
+        &load_suite(&p).unwrap(),
+        &reg,
+        Some(Shard::parse("1/1").unwrap()),
+        &[],
+    )
+    .unwrap()
+    .0;
+    let p2 = write_suite(
+        tmp.path(),
+        "ok2",
+        &SUITE.replace(
+            "name = \"mock-suite\"",
+            "name = \"other\"\ndescription = \"x\"",
+        ),
+    );
+    let b = select_cases(
+        &load_suite(&p2).unwrap(),
+        &reg,
+        Some(Shard::parse("1/1").unwrap()),
+        &[],
+    )
+    .unwrap()
+    .0;
+    assert_eq!(
+        a.iter().map(|c| &c.id).collect::<Vec<_>>(),
+        b.iter().map(|c| &c.id).collect::<Vec<_>>()
+    );
+    assert!(
+        a[0].id
+            .starts_with("mock_R=15__mock_cut=50_eps_frac=0.30__"),
+        "{}",
+        a[0].id
+    );
 }

@@ -232,7 +232,7 @@ fn pruning_keeps_verdicts() {
         for j in 0..40 {
             let (x, y) = (i as f64 * 1.5, j as f64 * 1.5);
             let in_room = (10.0..50.0).contains(&x) && (10.0..50.0).contains(&y);
-            let door = x >= 50.0 && (28.5..31.5).contains(&y);
+            let door = x >= 50.0 && (29.5..30.5).contains(&y);
             if !in_room && !door {
                 discs.push(Disc::new(x, y, 1.2));
             }

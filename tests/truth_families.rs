@@ -105,7 +105,7 @@ fn no_polygon_witness_crosses_designed_walls() {
         let scene = build_family(&spec).unwrap();
         let o = TruthOptions {
             search_designed_disconnected: true,
-            witness: WitnessOptions {
+            witness_designed_disconnected: WitnessOptions {
                 max_iterations: 3000,
                 max_time: 0.2,
                 ..WitnessOptions::default()

@@ -131,7 +131,7 @@ impl Labeller {
         };
         // d_free >= d_ball: the cutoff covers both tests.
         match self.ball.query(&c, d_free + self.tol) {
-            Bounded::AtMost(s) if -s > 0.3 * d_ball => Label::Full,
+            Bounded::AtMost(s) if -s > d_ball + self.tol => Label::Full,
             Bounded::AtMost(_) => Label::Mixed,
             Bounded::Above => match &self.polygons {
                 None => Label::Free,

@@ -38,9 +38,12 @@ pub const DEFAULT_MIN_CELL: f64 = 0.05;
 /// Default memory guard on the number of leaves.
 pub const DEFAULT_MAX_CELLS: usize = 20_000_000;
 
-/// The cell-decomposition method.
+/// The cell-decomposition method. Build it with `CellMethod::default()`; its parameters come
+/// with each run (see [`Method::parameters`]).
 #[derive(Clone, Debug, Default)]
-pub struct CellMethod;
+pub struct CellMethod {
+    _private: (),
+}
 
 /// Which geometry decides FREE.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -104,13 +107,18 @@ impl Method for CellMethod {
             ParamSpec {
                 key: "tolerance",
                 default: None,
-                doc: "certificate margin, a length (default: the scene's tolerance, 1e-9 x its \
+                doc:
+                    "certificate margin, a length (default: the scene's tolerance, 1e-9 x its \
                       scale); FULL and FREE need the distance to beat the cell's motion bound by it",
             },
         ]
     }
 
-    fn prepare(&self, scene: &Scene, given: &BTreeMap<String, String>) -> Result<Box<dyn Prepared>> {
+    fn prepare(
+        &self,
+        scene: &Scene,
+        given: &BTreeMap<String, String>,
+    ) -> Result<Box<dyn Prepared>> {
         Ok(Box::new(self.prepare_cells(scene, given)?))
     }
 }
@@ -136,18 +144,24 @@ impl CellMethod {
             Some("polygons") => CellGeometry::Polygons,
             _ => CellGeometry::Ball,
         };
-        let tolerance = reader.positive_f64("tolerance")?.unwrap_or(scene.tolerance());
+        let tolerance = reader
+            .positive_f64("tolerance")?
+            .unwrap_or(scene.tolerance());
         let refuse = |reason: String| Error::Refused {
             method: self.name().to_string(),
             scene: scene.name.clone(),
             reason,
         };
         if scene.object.discs.is_empty() {
-            return Err(refuse("the object has no discs (empty ball model)".to_string()));
+            return Err(refuse(
+                "the object has no discs (empty ball model)".to_string(),
+            ));
         }
         let radius = scene.object.diam();
         if !(radius > 0.0 && radius.is_finite()) {
-            return Err(refuse(format!("the object's radius is {radius}, not positive")));
+            return Err(refuse(format!(
+                "the object's radius is {radius}, not positive"
+            )));
         }
         let free_geometry = if geometry == CellGeometry::Polygons && scene.has_polygons() {
             CellGeometry::Polygons
@@ -365,8 +379,10 @@ impl Solution for CellSolution {
         if full {
             return Location::Collision;
         }
-        let outside_box =
-            pose.x < f.coord(0, 0) || pose.x > f.max(0) || pose.y < f.coord(1, 0) || pose.y > f.max(1);
+        let outside_box = pose.x < f.coord(0, 0)
+            || pose.x > f.max(0)
+            || pose.y < f.coord(1, 0)
+            || pose.y > f.max(1);
         if outside_box {
             return Location::Component(self.comps.infinity as usize);
         }

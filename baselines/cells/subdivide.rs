@@ -193,7 +193,10 @@ pub fn subdivide(
     settings: &SubdivisionSettings,
     refuse: impl Fn(String) -> Error,
 ) -> Result<Subdivision> {
-    let mut nodes = vec![Node { link: 0, kind: LEAF }];
+    let mut nodes = vec![Node {
+        link: 0,
+        kind: LEAF,
+    }];
     let mut leaves: Vec<Leaf> = Vec::new();
     let mut mixed_at_min = 0usize;
     let root = IBox::ROOT;
@@ -229,8 +232,14 @@ pub fn subdivide(
                         link: first,
                         kind: a as u8,
                     };
-                    nodes.push(Node { link: 0, kind: LEAF });
-                    nodes.push(Node { link: 0, kind: LEAF });
+                    nodes.push(Node {
+                        link: 0,
+                        kind: LEAF,
+                    });
+                    nodes.push(Node {
+                        link: 0,
+                        kind: LEAF,
+                    });
                     let (lo, hi) = b.split(a);
                     next.push((first, lo));
                     next.push((first + 1, hi));

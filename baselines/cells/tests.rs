@@ -24,7 +24,7 @@ fn given(pairs: &[(&str, &str)]) -> BTreeMap<String, String> {
 }
 
 fn build(s: &Scene, pairs: &[(&str, &str)]) -> CellSolution {
-    CellMethod
+    CellMethod::default()
         .prepare_cells(s, &given(pairs))
         .expect("prepares")
         .build_cells(1)
@@ -33,7 +33,11 @@ fn build(s: &Scene, pairs: &[(&str, &str)]) -> CellSolution {
 
 #[test]
 fn no_obstacles_is_one_free_unbounded_leaf() {
-    let s = scene("", "[[0.0, 0.0, 1.0], [2.0, 0.0, 1.0]]", "[0.0, 0.0, 10.0, 10.0]");
+    let s = scene(
+        "",
+        "[[0.0, 0.0, 1.0], [2.0, 0.0, 1.0]]",
+        "[0.0, 0.0, 10.0, 10.0]",
+    );
     let sol = build(&s, &[]);
     assert_eq!(sol.sub.leaves.len(), 1);
     assert_eq!(sol.label_counts(), (0, 1, 0));
@@ -52,15 +56,20 @@ fn single_disc_object_never_splits_theta() {
         "[0.0, 0.0, 10.0, 10.0]",
     );
     let sol = build(&s, &[("min_cell", "0.2")]);
-    assert!(sol.sub.leaves.iter().all(|l| l.b.lo[2] == 0 && l.b.hi[2] == N));
+    assert!(sol
+        .sub
+        .leaves
+        .iter()
+        .all(|l| l.b.lo[2] == 0 && l.b.hi[2] == N));
     // Inside the obstacle disc (distance < 2 from its centre) is FULL near the centre.
     assert_eq!(sol.locate(&Pose::new(5.0, 5.0, 0.3)), Location::Collision);
-    assert!(!sol
-        .component(match sol.locate(&Pose::new(1.0, 1.0, 0.0)) {
+    assert!(
+        !sol.component(match sol.locate(&Pose::new(1.0, 1.0, 0.0)) {
             Location::Component(c) => c,
             Location::Collision => panic!("free pose in collision"),
         })
-        .bounded);
+        .bounded
+    );
 }
 
 #[test]
@@ -97,7 +106,10 @@ fn poses_on_cell_boundaries_and_the_seam_are_located() {
 /// A random subdivision with random labels, for checking the adjacency walk.
 fn random_subdivision(seed: u64, leaves_wanted: usize) -> Subdivision {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut nodes = vec![Node { link: 0, kind: LEAF }];
+    let mut nodes = vec![Node {
+        link: 0,
+        kind: LEAF,
+    }];
     let mut open: Vec<(u32, IBox)> = vec![(0, IBox::ROOT)];
     let mut leaves = Vec::new();
     while !open.is_empty() {
@@ -112,8 +124,14 @@ fn random_subdivision(seed: u64, leaves_wanted: usize) -> Subdivision {
                 link: first,
                 kind: a as u8,
             };
-            nodes.push(Node { link: 0, kind: LEAF });
-            nodes.push(Node { link: 0, kind: LEAF });
+            nodes.push(Node {
+                link: 0,
+                kind: LEAF,
+            });
+            nodes.push(Node {
+                link: 0,
+                kind: LEAF,
+            });
             let (lo, hi) = b.split(a);
             open.push((first, lo));
             open.push((first + 1, hi));
@@ -176,7 +194,11 @@ fn adjacency_walk_matches_brute_force_faces() {
         assert!(pairs > 0, "seed {seed}: no adjacency exercised");
         // The walk may meet a pair twice (a leaf spanning the whole theta range meets itself
         // across the seam), never fewer.
-        assert!(comps.adjacencies >= pairs, "seed {seed}: {} < {pairs}", comps.adjacencies);
+        assert!(
+            comps.adjacencies >= pairs,
+            "seed {seed}: {} < {pairs}",
+            comps.adjacencies
+        );
         let inf_root = uf.find(n as u32);
         for i in 0..n {
             if sub.leaves[i].label == Label::Full {
@@ -207,8 +229,14 @@ fn seam_joins_top_and_bottom() {
     // Root split on theta only: two leaves [0, pi] and [pi, 2 pi] that meet twice.
     let nodes = vec![
         Node { link: 1, kind: 2 },
-        Node { link: 0, kind: LEAF },
-        Node { link: 1, kind: LEAF },
+        Node {
+            link: 0,
+            kind: LEAF,
+        },
+        Node {
+            link: 1,
+            kind: LEAF,
+        },
     ];
     let (lo, hi) = IBox::ROOT.split(2);
     let mut sub = Subdivision {
@@ -235,19 +263,19 @@ fn seam_joins_top_and_bottom() {
 #[test]
 fn unknown_parameter_names_the_key() {
     let s = scene("", "[[0.0, 0.0, 1.0]]", "[0.0, 0.0, 10.0, 10.0]");
-    let e = CellMethod
+    let e = CellMethod::default()
         .prepare(&s, &given(&[("min_cel", "0.1")]))
         .err()
         .expect("unknown key fails")
         .to_string();
     assert!(e.contains("min_cel") && e.contains("min_cell"), "{e}");
-    let e = CellMethod
+    let e = CellMethod::default()
         .prepare(&s, &given(&[("geometry", "boxes")]))
         .err()
         .expect("bad geometry fails")
         .to_string();
     assert!(e.contains("geometry") && e.contains("boxes"), "{e}");
-    let e = CellMethod
+    let e = CellMethod::default()
         .prepare(&s, &given(&[("min_cell", "-1")]))
         .err()
         .expect("negative min_cell fails")
@@ -262,7 +290,7 @@ fn max_cells_refuses_naming_the_value() {
         "[[0.0, 0.0, 1.0], [1.0, 0.0, 1.0]]",
         "[0.0, 0.0, 10.0, 10.0]",
     );
-    let p = CellMethod
+    let p = CellMethod::default()
         .prepare_cells(&s, &given(&[("min_cell", "0.01"), ("max_cells", "777")]))
         .expect("prepares");
     match p.build_cells(1) {
@@ -278,9 +306,9 @@ fn max_cells_refuses_naming_the_value() {
 #[test]
 fn resolved_params_list_every_key_and_the_default_tolerance() {
     let s = scene("", "[[0.0, 0.0, 1.0]]", "[0.0, 0.0, 10.0, 10.0]");
-    let p = CellMethod.prepare(&s, &BTreeMap::new()).unwrap();
+    let p = CellMethod::default().prepare(&s, &BTreeMap::new()).unwrap();
     let r = p.resolved_params();
-    for spec in CellMethod.parameters() {
+    for spec in CellMethod::default().parameters() {
         assert!(r.contains_key(spec.key), "{} missing", spec.key);
     }
     assert_eq!(r["tolerance"], ParamValue::Float(s.tolerance()));

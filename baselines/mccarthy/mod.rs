@@ -44,7 +44,7 @@ const NAME: &str = "mccarthy";
 pub const DEFAULT_SAMPLES: usize = 50_000;
 pub const DEFAULT_TOLERANCE: f64 = 1e-9;
 /// Seam copy layer thickness, in mean sample spacings.
-pub const SEAM_MARGIN_SPACINGS: f64 = 4.0;
+pub const SEAM_MARGIN_SPACINGS: f64 = 2.0;
 
 /// The McCarthy-style baseline.
 #[derive(Clone, Copy, Debug, Default)]

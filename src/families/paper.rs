@@ -70,7 +70,7 @@ const POST_FRAC: f64 = 0.45;
 /// cover's boundary samples on the walls' long faces are not lost to floating-point rounding
 /// for R = 15, 10, 4 (cover.rs places them at exactly its clearance and then requires at
 /// least the clearance, which fails by one ulp for about half of the coordinates).
-const ORIGIN: (f64, f64) = (-90.0, -60.0);
+const ORIGIN: (f64, f64) = (-80.0, 0.0);
 /// Largest accepted gap, as a fraction of the bar's thickness.
 const MAX_GAP_FRAC: f64 = 0.9;
 
@@ -166,18 +166,20 @@ impl Family for Paper {
         // A wall from x0 to x0 + thick with a passage of width g at Y_PASS: two rectangles
         // ending at the centres of two posts (discs of radius 0.45 thick on the wall's
         // mid-line) whose facing sides are exactly g apart.
-        let mut wall = |x0: f64, thick: f64, lo: f64, hi: f64, g: f64| {
-            let rp = (POST_FRAC * thick).min(post_cap);
+        let mut wall = |x0: f64, thick: f64, lo: f64, hi: f64, g: f64, post: bool| {
+            let rp = if post { (POST_FRAC * thick).min(post_cap) } else { 0.0 };
             let (yl, yh) = (Y_PASS - 0.5 * g - rp, Y_PASS + 0.5 * g + rp);
             polygons.push(Polygon::rect(x0, lo, x0 + thick, yl));
             polygons.push(Polygon::rect(x0, yh, x0 + thick, hi));
-            let xm = x0 + 0.5 * thick;
-            posts.push(Disc::new(xm, yl, rp));
-            posts.push(Disc::new(xm, yh, rp));
+            if post {
+                let xm = x0 + 0.5 * thick;
+                posts.push(Disc::new(xm, yl, rp));
+                posts.push(Disc::new(xm, yh, rp));
+            }
         };
-        wall(x3, T_OUT, y_lo, y_hi, g34);
-        wall(x1, T12, ji_lo, ji_hi, g12);
-        wall(x2, T23, ji_lo, ji_hi, g23);
+        wall(x3, T_OUT, y_lo, y_hi, g34, false);
+        wall(x1, T12, ji_lo, ji_hi, g12, false);
+        wall(x2, T23, ji_lo, ji_hi, g23, false);
         let polygons: Vec<Polygon> = polygons.iter().map(|p| p.translated(ox, oy)).collect();
         let posts: Vec<Disc> = posts
             .iter()

@@ -71,7 +71,10 @@ pub fn derived_seed(text: &str) -> u64 {
     fnv1a64(text.as_bytes()) & ((1u64 << 53) - 1)
 }
 
-fn grid_points(fixed: &BTreeMap<String, String>, grid: &[(String, Vec<String>)]) -> Vec<BTreeMap<String, String>> {
+fn grid_points(
+    fixed: &BTreeMap<String, String>,
+    grid: &[(String, Vec<String>)],
+) -> Vec<BTreeMap<String, String>> {
     let mut out = vec![fixed.clone()];
     for (k, values) in grid {
         let mut next = Vec::with_capacity(out.len() * values.len());
@@ -107,7 +110,11 @@ fn sanitize(s: &str) -> String {
         .collect()
 }
 
-fn scene_instances(entry: &SceneEntry, suite: &Suite, registry: &Registry) -> Vec<(SceneInstance, String)> {
+fn scene_instances(
+    entry: &SceneEntry,
+    suite: &Suite,
+    registry: &Registry,
+) -> Vec<(SceneInstance, String)> {
     match &entry.source {
         SceneSource::File { written, path } => {
             let stem = std::path::Path::new(written)
@@ -141,7 +148,9 @@ fn scene_instances(entry: &SceneEntry, suite: &Suite, registry: &Registry) -> Ve
                         format!("{family}:{}", joined(&params, ","))
                     };
                     let mut readable: BTreeMap<String, String> = params.clone();
-                    if !entry.params.contains_key("seed") && !entry.grid.iter().any(|(k, _)| k == "seed") {
+                    if !entry.params.contains_key("seed")
+                        && !entry.grid.iter().any(|(k, _)| k == "seed")
+                    {
                         readable.remove("seed");
                     }
                     let label = if readable.is_empty() {
@@ -251,9 +260,17 @@ impl Shard {
     /// Parses `K/N` with 1 <= K <= N.
     pub fn parse(s: &str) -> Result<Shard> {
         let bad = |why: &str| Error::Other(format!("--shard `{s}`: {why}"));
-        let (k, n) = s.split_once('/').ok_or_else(|| bad("expected K/N, e.g. 1/4"))?;
-        let index: usize = k.trim().parse().map_err(|_| bad("K is not a positive integer"))?;
-        let count: usize = n.trim().parse().map_err(|_| bad("N is not a positive integer"))?;
+        let (k, n) = s
+            .split_once('/')
+            .ok_or_else(|| bad("expected K/N, e.g. 1/4"))?;
+        let index: usize = k
+            .trim()
+            .parse()
+            .map_err(|_| bad("K is not a positive integer"))?;
+        let count: usize = n
+            .trim()
+            .parse()
+            .map_err(|_| bad("N is not a positive integer"))?;
         if count == 0 || index == 0 || index > count {
             return Err(bad("need 1 <= K <= N"));
         }
@@ -264,7 +281,8 @@ impl Shard {
     /// `SLURM_ARRAY_TASK_COUNT` (`None` outside an array job).
     pub fn from_env() -> Result<Option<Shard>> {
         let get = |k: &str| std::env::var(k).ok().filter(|v| !v.trim().is_empty());
-        let (Some(id), Some(count)) = (get("SLURM_ARRAY_TASK_ID"), get("SLURM_ARRAY_TASK_COUNT")) else {
+        let (Some(id), Some(count)) = (get("SLURM_ARRAY_TASK_ID"), get("SLURM_ARRAY_TASK_COUNT"))
+        else {
             return Ok(None);
         };
         let num = |k: &str, v: &str| {
@@ -306,7 +324,10 @@ mod tests {
         let fixed: BTreeMap<String, String> = [("m".to_string(), "x".to_string())].into();
         let grid = vec![
             ("a".to_string(), vec!["1".to_string(), "2".to_string()]),
-            ("b".to_string(), vec!["p".to_string(), "q".to_string(), "r".to_string()]),
+            (
+                "b".to_string(),
+                vec!["p".to_string(), "q".to_string(), "r".to_string()],
+            ),
         ];
         let pts = grid_points(&fixed, &grid);
         assert_eq!(pts.len(), 6);

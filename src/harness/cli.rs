@@ -48,7 +48,10 @@ pub fn main_run(args: &RunArgs) -> Result<i32> {
         }
         return Ok(0);
     }
-    let out = args.out.clone().ok_or_else(|| anyhow::anyhow!("run: --out DIR is required"))?;
+    let out = args
+        .out
+        .clone()
+        .ok_or_else(|| anyhow::anyhow!("run: --out DIR is required"))?;
     let mut opts = RunOptions::new(&args.suite, out);
     opts.workers = args.threads;
     opts.resume = args.resume;
@@ -93,7 +96,11 @@ pub fn main_merge(args: &MergeArgs) -> Result<i32> {
         s.folders,
         s.cases,
         s.runs,
-        if s.complete { "" } else { " (some shards missing)" },
+        if s.complete {
+            ""
+        } else {
+            " (some shards missing)"
+        },
         args.out.display()
     );
     Ok(0)
@@ -111,7 +118,10 @@ pub struct TableArgs {
 }
 
 pub fn main_table(args: &TableArgs) -> Result<i32> {
-    print!("{}", super::table::table(&args.name, &args.dir, args.format)?);
+    print!(
+        "{}",
+        super::table::table(&args.name, &args.dir, args.format)?
+    );
     Ok(0)
 }
 

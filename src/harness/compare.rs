@@ -79,10 +79,17 @@ fn min_of<T: Ord + Copy>(it: impl Iterator<Item = Option<T>>) -> Option<T> {
     it.flatten().min()
 }
 
-pub fn compare_with(old_dir: &Path, new_dir: &Path, opts: &CompareOptions) -> Result<CompareOutcome> {
+pub fn compare_with(
+    old_dir: &Path,
+    new_dir: &Path,
+    opts: &CompareOptions,
+) -> Result<CompareOutcome> {
     let old = Results::load(old_dir)?;
     let new = Results::load(new_dir)?;
-    let old_cases: BTreeMap<String, CaseRuns> = by_case(&old).into_iter().map(|c| (c.first.case_id.clone(), c)).collect();
+    let old_cases: BTreeMap<String, CaseRuns> = by_case(&old)
+        .into_iter()
+        .map(|c| (c.first.case_id.clone(), c))
+        .collect();
     let new_cases: Vec<CaseRuns> = by_case(&new);
     let mut regs: Vec<Regression> = Vec::new();
     let mut push = |case: &str, check: &'static str, old: String, new: String| {
@@ -97,7 +104,12 @@ pub fn compare_with(old_dir: &Path, new_dir: &Path, opts: &CompareOptions) -> Re
     // Soundness: every new case, whether or not the old folder has it.
     for c in &new_cases {
         if let Some(v) = c.soundness_violations().filter(|&v| v > 0) {
-            push(&c.first.case_id, "soundness", "-".into(), format!("{v} violation(s)"));
+            push(
+                &c.first.case_id,
+                "soundness",
+                "-".into(),
+                format!("{v} violation(s)"),
+            );
         }
     }
     for p in &new.pairs {
@@ -106,7 +118,10 @@ pub fn compare_with(old_dir: &Path, new_dir: &Path, opts: &CompareOptions) -> Re
                 &p.case_id,
                 "soundness",
                 "-".into(),
-                format!("pair {}-{} (repeat {}) proved disconnected but is connected", p.a, p.b, p.repeat),
+                format!(
+                    "pair {}-{} (repeat {}) proved disconnected but is connected",
+                    p.a, p.b, p.repeat
+                ),
             );
         }
     }
@@ -121,7 +136,12 @@ pub fn compare_with(old_dir: &Path, new_dir: &Path, opts: &CompareOptions) -> Re
         };
         matched += 1;
         if o.ok() && !c.ok() {
-            let err = c.runs.iter().find(|r| !r.ok()).map(|r| r.error.clone()).unwrap_or_default();
+            let err = c
+                .runs
+                .iter()
+                .find(|r| !r.ok())
+                .map(|r| r.error.clone())
+                .unwrap_or_default();
             push(id, "failed", "ok".into(), err);
             continue;
         }
@@ -142,7 +162,10 @@ pub fn compare_with(old_dir: &Path, new_dir: &Path, opts: &CompareOptions) -> Re
         }
         let op = proved_pairs(&old.pairs, id, o.first.repeat);
         let np = proved_pairs(&new.pairs, id, c.first.repeat);
-        let lost: Vec<String> = op.difference(&np).map(|(a, b)| format!("{a}-{b}")).collect();
+        let lost: Vec<String> = op
+            .difference(&np)
+            .map(|(a, b)| format!("{a}-{b}"))
+            .collect();
         if !lost.is_empty() {
             push(
                 id,
@@ -168,7 +191,11 @@ pub fn compare_with(old_dir: &Path, new_dir: &Path, opts: &CompareOptions) -> Re
                         id,
                         "time",
                         format!("{} ms", fmt_ms(a)),
-                        format!("{} ms (x{ratio:.2} > x{:.2})", fmt_ms(b), opts.time_tolerance),
+                        format!(
+                            "{} ms (x{ratio:.2} > x{:.2})",
+                            fmt_ms(b),
+                            opts.time_tolerance
+                        ),
                     );
                 }
             }
@@ -178,7 +205,10 @@ pub fn compare_with(old_dir: &Path, new_dir: &Path, opts: &CompareOptions) -> Re
         .keys()
         .filter(|k| !new_cases.iter().any(|c| &&c.first.case_id == k))
         .collect();
-    let only_new = new_cases.iter().filter(|c| !old_cases.contains_key(&c.first.case_id)).count();
+    let only_new = new_cases
+        .iter()
+        .filter(|c| !old_cases.contains_key(&c.first.case_id))
+        .count();
 
     let ok = regs.is_empty();
     let mut md = String::from("## cagebench compare\n\n");
@@ -192,7 +222,11 @@ pub fn compare_with(old_dir: &Path, new_dir: &Path, opts: &CompareOptions) -> Re
         ),
         Err(_) => format!("`{}`", d.display()),
     };
-    md.push_str(&format!("- old: {}\n- new: {}\n", describe(old_dir), describe(new_dir)));
+    md.push_str(&format!(
+        "- old: {}\n- new: {}\n",
+        describe(old_dir),
+        describe(new_dir)
+    ));
     md.push_str(&format!(
         "- cases compared: {matched}; timed (old median >= {} ms): {timed}; only in old: {}; only in new: {only_new}\n",
         opts.min_time_ms,
@@ -226,13 +260,20 @@ pub fn compare_with(old_dir: &Path, new_dir: &Path, opts: &CompareOptions) -> Re
         }
         md.push_str("\n| case | check | old | new |\n|---|---|---|---|\n");
         for r in &regs {
-            md.push_str(&format!("| `{}` | {} | {} | {} |\n", r.case_id, r.check, r.old, r.new));
+            md.push_str(&format!(
+                "| `{}` | {} | {} | {} |\n",
+                r.case_id, r.check, r.old, r.new
+            ));
         }
     }
     if !only_old.is_empty() {
         md.push_str(&format!(
             "\nCases of the old folder missing in the new one: {}\n",
-            only_old.iter().map(|s| format!("`{s}`")).collect::<Vec<_>>().join(", ")
+            only_old
+                .iter()
+                .map(|s| format!("`{s}`"))
+                .collect::<Vec<_>>()
+                .join(", ")
         ));
     }
     Ok(CompareOutcome {

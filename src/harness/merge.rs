@@ -31,7 +31,13 @@ fn agree(metas: &[(PathBuf, Meta)]) -> Result<()> {
             ("repeats", m.repeats.to_string()),
             ("truth", m.truth.to_string()),
             ("cases_total", m.cases_total.to_string()),
-            ("shard count", m.shard.split_once('/').map(|x| x.1.to_string()).unwrap_or_default()),
+            (
+                "shard count",
+                m.shard
+                    .split_once('/')
+                    .map(|x| x.1.to_string())
+                    .unwrap_or_default(),
+            ),
         ]
     };
     let k0 = key(first);
@@ -90,7 +96,11 @@ pub fn merge(inputs: &[PathBuf], out: &Path, force: bool) -> Result<MergeSummary
         all.pairs.extend(r.pairs);
         all.components.extend(r.components);
     }
-    let index: BTreeMap<String, usize> = all.runs.iter().map(|r| (r.case_id.clone(), r.case_index)).collect();
+    let index: BTreeMap<String, usize> = all
+        .runs
+        .iter()
+        .map(|r| (r.case_id.clone(), r.case_index))
+        .collect();
     let at = |id: &str| index.get(id).copied().unwrap_or(usize::MAX);
     all.runs.sort_by_key(|r| (r.case_index, r.repeat));
     all.pairs.sort_by_key(|r| (at(&r.case_id), r.repeat));
@@ -117,7 +127,11 @@ pub fn merge(inputs: &[PathBuf], out: &Path, force: bool) -> Result<MergeSummary
     })?;
     all.write(out)?;
 
-    let count = metas[0].1.shard.split_once('/').and_then(|x| x.1.parse::<usize>().ok());
+    let count = metas[0]
+        .1
+        .shard
+        .split_once('/')
+        .and_then(|x| x.1.parse::<usize>().ok());
     let shards: BTreeSet<String> = metas.iter().map(|(_, m)| m.shard.clone()).collect();
     let complete = match count {
         Some(n) => (1..=n).all(|k| shards.contains(&format!("{k}/{n}"))),
@@ -127,11 +141,24 @@ pub fn merge(inputs: &[PathBuf], out: &Path, force: bool) -> Result<MergeSummary
     meta.shard = String::new();
     meta.merged_from = metas
         .iter()
-        .map(|(d, m)| format!("{} ({})", d.display(), if m.shard.is_empty() { "all" } else { &m.shard }))
+        .map(|(d, m)| {
+            format!(
+                "{} ({})",
+                d.display(),
+                if m.shard.is_empty() { "all" } else { &m.shard }
+            )
+        })
         .collect();
-    let hosts: BTreeSet<String> = metas.iter().flat_map(|(_, m)| std::iter::once(m.host.clone()).chain(m.hosts.clone())).collect();
+    let hosts: BTreeSet<String> = metas
+        .iter()
+        .flat_map(|(_, m)| std::iter::once(m.host.clone()).chain(m.hosts.clone()))
+        .collect();
     meta.hosts = hosts.into_iter().collect();
-    meta.start_time = metas.iter().map(|(_, m)| m.start_time.clone()).min().unwrap_or_default();
+    meta.start_time = metas
+        .iter()
+        .map(|(_, m)| m.start_time.clone())
+        .min()
+        .unwrap_or_default();
     if metas.iter().any(|(_, m)| m.schedule != meta.schedule) {
         meta.schedule = "mixed".to_string();
     }

@@ -80,7 +80,10 @@ impl Registry {
     }
 
     pub fn method(&self, name: &str) -> Option<&dyn Method> {
-        self.methods.iter().find(|m| m.name() == name).map(|m| m.as_ref())
+        self.methods
+            .iter()
+            .find(|m| m.name() == name)
+            .map(|m| m.as_ref())
     }
 
     pub fn family(&self, name: &str) -> Option<&FamilyInfo> {

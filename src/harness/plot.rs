@@ -18,7 +18,13 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 /// The plot names `plot` knows.
-pub const NAMES: [&str; 5] = ["time-eps", "components-eps", "volume-eps", "delta", "time-completeness"];
+pub const NAMES: [&str; 5] = [
+    "time-eps",
+    "components-eps",
+    "volume-eps",
+    "delta",
+    "time-completeness",
+];
 
 const PALETTE: [RGBColor; 8] = [
     RGBColor(31, 119, 180),
@@ -30,6 +36,8 @@ const PALETTE: [RGBColor; 8] = [
     RGBColor(227, 119, 194),
     RGBColor(127, 127, 127),
 ];
+
+type Points = Vec<(f64, f64)>;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Marker {
@@ -68,7 +76,9 @@ fn range(values: impl Iterator<Item = f64>, zero: bool) -> (f64, f64) {
     let v: Vec<f64> = values.filter(|x| x.is_finite()).collect();
     let (mut lo, mut hi) = v
         .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+            (a.min(x), b.max(x))
+        });
     if !lo.is_finite() {
         return (0.0, 1.0);
     }
@@ -76,13 +86,26 @@ fn range(values: impl Iterator<Item = f64>, zero: bool) -> (f64, f64) {
         lo = lo.min(0.0);
         hi = hi.max(0.0);
     }
-    let pad = if hi > lo { 0.06 * (hi - lo) } else { 0.5 * hi.abs().max(1.0) };
+    let pad = if hi > lo {
+        0.06 * (hi - lo)
+    } else {
+        0.5 * hi.abs().max(1.0)
+    };
     (lo - pad, hi + pad)
 }
 
-fn draw(out: &Path, title: &str, x_desc: &str, y_desc: &str, series: &[Series], y_zero: bool) -> Result<()> {
+fn draw(
+    out: &Path,
+    title: &str,
+    x_desc: &str,
+    y_desc: &str,
+    series: &[Series],
+    y_zero: bool,
+) -> Result<()> {
     if series.iter().all(|s| s.points.is_empty()) {
-        return Err(Error::Other(format!("plot `{title}`: no data in this folder")));
+        return Err(Error::Other(format!(
+            "plot `{title}`: no data in this folder"
+        )));
     }
     if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|err| Error::Io {
@@ -90,8 +113,14 @@ fn draw(out: &Path, title: &str, x_desc: &str, y_desc: &str, series: &[Series], 
             err,
         })?;
     }
-    let (x0, x1) = range(series.iter().flat_map(|s| s.points.iter().map(|p| p.0)), false);
-    let (y0, y1) = range(series.iter().flat_map(|s| s.points.iter().map(|p| p.1)), y_zero);
+    let (x0, x1) = range(
+        series.iter().flat_map(|s| s.points.iter().map(|p| p.0)),
+        false,
+    );
+    let (y0, y1) = range(
+        series.iter().flat_map(|s| s.points.iter().map(|p| p.1)),
+        y_zero,
+    );
     let root = SVGBackend::new(out, (860, 580)).into_drawing_area();
     root.fill(&WHITE).map_err(plot_err)?;
     let mut chart = ChartBuilder::on(&root)
@@ -120,13 +149,18 @@ fn draw(out: &Path, title: &str, x_desc: &str, y_desc: &str, series: &[Series], 
                     .draw_series(DashedLineSeries::new(s.points.clone(), 8, 5, style))
                     .map_err(plot_err)?
             } else {
-                chart.draw_series(LineSeries::new(s.points.clone(), style)).map_err(plot_err)?
+                chart
+                    .draw_series(LineSeries::new(s.points.clone(), style))
+                    .map_err(plot_err)?
             };
             if !s.label.is_empty() {
                 let dashed = s.dashed;
                 anno.label(s.label.clone()).legend(move |(x, y)| {
                     if dashed {
-                        PathElement::new(vec![(x, y), (x + 7, y), (x + 12, y), (x + 20, y)], color.stroke_width(2))
+                        PathElement::new(
+                            vec![(x, y), (x + 7, y), (x + 12, y), (x + 20, y)],
+                            color.stroke_width(2),
+                        )
                     } else {
                         PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
                     }
@@ -140,10 +174,18 @@ fn draw(out: &Path, title: &str, x_desc: &str, y_desc: &str, series: &[Series], 
                     .draw_series(s.points.iter().map(|&p| Circle::new(p, 4, color.filled())))
                     .map_err(plot_err)?,
                 Marker::Hollow => chart
-                    .draw_series(s.points.iter().map(|&p| Circle::new(p, 5, color.stroke_width(2))))
+                    .draw_series(
+                        s.points
+                            .iter()
+                            .map(|&p| Circle::new(p, 5, color.stroke_width(2))),
+                    )
                     .map_err(plot_err)?,
                 Marker::Cross => chart
-                    .draw_series(s.points.iter().map(|&p| Circle::new(p, 6, color.stroke_width(3))))
+                    .draw_series(
+                        s.points
+                            .iter()
+                            .map(|&p| Circle::new(p, 6, color.stroke_width(3))),
+                    )
                     .map_err(plot_err)?,
             };
             if !labelled && !s.label.is_empty() {
@@ -189,20 +231,50 @@ pub fn plot(name: &str, dir: &Path, out: &Path) -> Result<()> {
                             let y = if name == "time-eps" {
                                 case.median_build_ms()?
                             } else {
-                                let c: Vec<f64> = case.runs.iter().filter_map(|x| x.components_found).map(|x| x as f64).collect();
+                                let c: Vec<f64> = case
+                                    .runs
+                                    .iter()
+                                    .filter_map(|x| x.components_found)
+                                    .map(|x| x as f64)
+                                    .collect();
                                 median(&c)?
                             };
                             Some((f(e)?, y))
                         })
                         .collect();
-                    let label = format!("R = {rv}{}", if s.group == "slice mode=paper" { String::new() } else { format!(" ({})", s.group) });
-                    series.push(Series::line(label, pts, PALETTE[series.len() % PALETTE.len()]));
+                    let label = format!(
+                        "R = {rv}{}",
+                        if s.group == "slice mode=paper" {
+                            String::new()
+                        } else {
+                            format!(" ({})", s.group)
+                        }
+                    );
+                    series.push(Series::line(
+                        label,
+                        pts,
+                        PALETTE[series.len() % PALETTE.len()],
+                    ));
                 }
             }
             if name == "time-eps" {
-                draw(out, "Build time vs eps", eps_desc, "median build time (ms)", &series, true)
+                draw(
+                    out,
+                    "Build time vs eps",
+                    eps_desc,
+                    "median build time (ms)",
+                    &series,
+                    true,
+                )
             } else {
-                draw(out, "Components found vs eps", eps_desc, "components among the probes", &series, true)
+                draw(
+                    out,
+                    "Components found vs eps",
+                    eps_desc,
+                    "components among the probes",
+                    &series,
+                    true,
+                )
             }
         }
         "volume-eps" => {
@@ -215,9 +287,10 @@ pub fn plot(name: &str, dir: &Path, out: &Path) -> Result<()> {
                     .or(s.scene_values.first())
                     .cloned();
                 let Some(rv) = rv else { continue };
-                let mut by_label: BTreeMap<String, (Vec<(f64, f64)>, Vec<(f64, f64)>)> = BTreeMap::new();
+                let mut by_label: BTreeMap<String, (Points, Points)> = BTreeMap::new();
                 for e in &s.method_values {
-                    let (Some(case), Some(x)) = (s.cells.get(&(rv.clone(), e.clone())), f(e)) else {
+                    let (Some(case), Some(x)) = (s.cells.get(&(rv.clone(), e.clone())), f(e))
+                    else {
                         continue;
                     };
                     for c in components_of(&r, case).into_iter().filter(|c| c.bounded) {
@@ -232,7 +305,11 @@ pub fn plot(name: &str, dir: &Path, out: &Path) -> Result<()> {
                 }
                 for (label, (up, lo)) in by_label {
                     let color = PALETTE[(series.len() / 2) % PALETTE.len()];
-                    series.push(Series::line(format!("{label}: upper (R = {rv})"), up, color));
+                    series.push(Series::line(
+                        format!("{label}: upper (R = {rv})"),
+                        up,
+                        color,
+                    ));
                     series.push(Series {
                         label: format!("{label}: lower"),
                         points: lo,
@@ -243,7 +320,14 @@ pub fn plot(name: &str, dir: &Path, out: &Path) -> Result<()> {
                     });
                 }
             }
-            draw(out, "Volume bounds of the bounded components vs eps", eps_desc, "volume in (x, y, theta)", &series, true)
+            draw(
+                out,
+                "Volume bounds of the bounded components vs eps",
+                eps_desc,
+                "volume in (x, y, theta)",
+                &series,
+                true,
+            )
         }
         "delta" => {
             let mut proved = Vec::new();
@@ -255,7 +339,8 @@ pub fn plot(name: &str, dir: &Path, out: &Path) -> Result<()> {
                     let Some(x) = f(e) else { continue };
                     let mut es = Vec::new();
                     for k in &s.scene_values {
-                        let (Some(case), Some(y)) = (s.cells.get(&(k.clone(), e.clone())), f(k)) else {
+                        let (Some(case), Some(y)) = (s.cells.get(&(k.clone(), e.clone())), f(k))
+                        else {
                             continue;
                         };
                         es.extend(shrink_of(case.first));
@@ -292,7 +377,7 @@ pub fn plot(name: &str, dir: &Path, out: &Path) -> Result<()> {
                 Series {
                     label: "UNSOUND (proved, but connected)".into(),
                     points: unsound,
-                    color: BLACK.into(),
+                    color: BLACK,
                     line: false,
                     dashed: false,
                     marker: Some(Marker::Cross),
@@ -300,19 +385,29 @@ pub fn plot(name: &str, dir: &Path, out: &Path) -> Result<()> {
                 Series {
                     label: "theory: kappa = -2 e(eps)".into(),
                     points: line,
-                    color: BLACK.into(),
+                    color: BLACK,
                     line: true,
                     dashed: true,
                     marker: None,
                 },
             ];
-            draw(out, "Delta-completeness: passage margin vs eps", eps_desc, "passage margin kappa (length)", &series, false)
+            draw(
+                out,
+                "Delta-completeness: passage margin vs eps",
+                eps_desc,
+                "passage margin kappa (length)",
+                &series,
+                false,
+            )
         }
         "time-completeness" => {
             let mut by_method: BTreeMap<String, Vec<(f64, f64)>> = BTreeMap::new();
             for case in super::table::by_case(&r) {
                 if let (Some(t), Some(c)) = (case.median_total_ms(), case.completeness()) {
-                    by_method.entry(case.first.method.clone()).or_default().push((t, c));
+                    by_method
+                        .entry(case.first.method.clone())
+                        .or_default()
+                        .push((t, c));
                 }
             }
             if by_method.is_empty() {
@@ -332,8 +427,18 @@ pub fn plot(name: &str, dir: &Path, out: &Path) -> Result<()> {
                     marker: Some(Marker::Filled),
                 })
                 .collect();
-            draw(out, "Completeness vs time per method", "median total time (ms)", "completeness (share of known disconnections proved)", &series, true)
+            draw(
+                out,
+                "Completeness vs time per method",
+                "median total time (ms)",
+                "completeness (share of known disconnections proved)",
+                &series,
+                true,
+            )
         }
-        other => Err(Error::Other(format!("unknown plot `{other}` (known: {})", NAMES.join(", ")))),
+        other => Err(Error::Other(format!(
+            "unknown plot `{other}` (known: {})",
+            NAMES.join(", ")
+        ))),
     }
 }

@@ -204,7 +204,9 @@ pub fn read_rows<T: DeserializeOwned>(file: &Path) -> Result<Vec<T>> {
         return Ok(Vec::new());
     }
     let mut r = csv::Reader::from_path(file).map_err(|e| csv_err(file, e))?;
-    r.deserialize().map(|x| x.map_err(|e| csv_err(file, e))).collect()
+    r.deserialize()
+        .map(|x| x.map_err(|e| csv_err(file, e)))
+        .collect()
 }
 
 /// Reads the rows of a CSV file up to the first line that does not parse (a line cut by an
@@ -220,7 +222,9 @@ pub fn read_rows_lenient<T: DeserializeOwned>(file: &Path) -> Result<(Vec<T>, bo
         None => &text[..0],
     };
     let cut = complete.len() != text.len();
-    let mut r = csv::ReaderBuilder::new().flexible(false).from_reader(complete);
+    let mut r = csv::ReaderBuilder::new()
+        .flexible(false)
+        .from_reader(complete);
     let mut rows = Vec::new();
     for x in r.deserialize() {
         match x {
@@ -248,10 +252,14 @@ pub fn write_rows<T: Serialize>(file: &Path, rows: &[T], header: &[String]) -> R
 
 /// The CSV header of a row type (its field names, in order).
 pub fn header_of<T: Serialize>(example: &T) -> Vec<String> {
-    let mut w = csv::WriterBuilder::new().has_headers(true).from_writer(Vec::new());
+    let mut w = csv::WriterBuilder::new()
+        .has_headers(true)
+        .from_writer(Vec::new());
     w.serialize(example).expect("rows serialize");
     let bytes = w.into_inner().expect("in memory");
-    let mut r = csv::ReaderBuilder::new().has_headers(false).from_reader(&bytes[..]);
+    let mut r = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .from_reader(&bytes[..]);
     r.records()
         .next()
         .and_then(|x| x.ok())
@@ -338,7 +346,11 @@ impl Results {
     /// Writes the three CSVs of a folder anew (each replaced atomically; `runs.csv` last).
     pub fn write(&self, dir: &Path) -> Result<()> {
         write_rows(&dir.join(PAIRS), &self.pairs, &header_of(&example_pair()))?;
-        write_rows(&dir.join(COMPONENTS), &self.components, &header_of(&example_component()))?;
+        write_rows(
+            &dir.join(COMPONENTS),
+            &self.components,
+            &header_of(&example_component()),
+        )?;
         write_rows(&dir.join(RUNS), &self.runs, &header_of(&example_run()))
     }
 

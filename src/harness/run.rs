@@ -14,7 +14,8 @@
 
 use super::case::{expand, Case, Shard};
 use super::rows::{
-    self, decode_params, encode_params, ComponentRow, Meta, PairRow, Results, RunRow, COMPONENTS, META, PAIRS, RUNS,
+    self, decode_params, encode_params, ComponentRow, Meta, PairRow, Results, RunRow, COMPONENTS,
+    META, PAIRS, RUNS,
 };
 use super::suite::{load_suite, Suite};
 use super::truth_adapter::{self, SceneTruth};
@@ -112,12 +113,19 @@ pub fn select_cases(
         .filter(|c| shard.is_none_or(|s| s.contains(c.index)))
         .collect();
     if !only.is_empty() {
-        let missing: Vec<&String> = only.iter().filter(|id| !cases.iter().any(|c| &c.id == *id)).collect();
+        let missing: Vec<&String> = only
+            .iter()
+            .filter(|id| !cases.iter().any(|c| &c.id == *id))
+            .collect();
         if !missing.is_empty() {
             return Err(Error::Other(format!(
                 "{}: no case {} in this suite{}",
                 suite.file,
-                missing.iter().map(|s| format!("`{s}`")).collect::<Vec<_>>().join(", "),
+                missing
+                    .iter()
+                    .map(|s| format!("`{s}`"))
+                    .collect::<Vec<_>>()
+                    .join(", "),
                 shard.map(|s| format!(" (shard {s})")).unwrap_or_default()
             )));
         }
@@ -156,7 +164,11 @@ impl Context<'_> {
             .clone()
     }
 
-    fn truth(&self, case: &Case, scene: &Scene) -> std::result::Result<Option<Arc<SceneTruth>>, String> {
+    fn truth(
+        &self,
+        case: &Case,
+        scene: &Scene,
+    ) -> std::result::Result<Option<Arc<SceneTruth>>, String> {
         let seed = super::fnv1a64(format!("truth/{}", case.scene.spec).as_bytes());
         self.truths[&case.scene.spec]
             .get_or_init(|| {
@@ -229,7 +241,11 @@ fn run_case(case: &Case, suite: &Suite, ctx: &Context) -> CaseOutput {
         Err(e) => return error_output(case, suite, &e),
     };
     let Some(method) = ctx.registry.method(&case.method.name) else {
-        return error_output(case, suite, &format!("unknown method `{}`", case.method.name));
+        return error_output(
+            case,
+            suite,
+            &format!("unknown method `{}`", case.method.name),
+        );
     };
     let truth = if case.truth {
         match ctx.truth(case, &scene) {
@@ -280,7 +296,9 @@ fn run_case(case: &Case, suite: &Suite, ctx: &Context) -> CaseOutput {
         r.volume_ms = t.get("volume").copied();
         let stages: BTreeMap<String, String> = t
             .iter()
-            .filter(|(k, _)| !["total", "prepare", "build", "query", "volume"].contains(&k.as_str()))
+            .filter(|(k, _)| {
+                !["total", "prepare", "build", "query", "volume"].contains(&k.as_str())
+            })
             .map(|(k, v)| (k.clone(), format!("{v:.4}")))
             .collect();
         r.stages_ms = encode_params(&stages);
@@ -292,7 +310,13 @@ fn run_case(case: &Case, suite: &Suite, ctx: &Context) -> CaseOutput {
                 .filter(|p| p.verdict == PairVerdict::Disconnected)
                 .count(),
         );
-        r.probes_caged = Some(report.probes.iter().filter(|p| p.verdict == CageVerdict::Caged).count());
+        r.probes_caged = Some(
+            report
+                .probes
+                .iter()
+                .filter(|p| p.verdict == CageVerdict::Caged)
+                .count(),
+        );
         r.stats = serde_json::to_string(&report.stats).unwrap_or_default();
         if let Some(truth) = &truth {
             if let Some(score) = truth_adapter::score(&scene, truth, &report) {
@@ -321,12 +345,15 @@ fn run_case(case: &Case, suite: &Suite, ctx: &Context) -> CaseOutput {
                 truth: truth
                     .as_ref()
                     .and_then(|t| t.pair(&p.a, &p.b))
-                    .unwrap_or("")
-                    .to_string(),
+                    .unwrap_or_default(),
             });
         }
         for c in &report.components {
-            let regions: BTreeSet<&str> = c.probes.iter().filter_map(|p| region.get(p.as_str()).copied()).collect();
+            let regions: BTreeSet<&str> = c
+                .probes
+                .iter()
+                .filter_map(|p| region.get(p.as_str()).copied())
+                .collect();
             out.components.push(ComponentRow {
                 case_id: case.id.clone(),
                 repeat,
@@ -367,7 +394,8 @@ fn appender(file: &Path, header: &[String]) -> Result<csv::Writer<File>> {
     let empty = f.metadata().map_err(|e| io_err(file, e))?.len() == 0;
     let mut w = csv::WriterBuilder::new().has_headers(false).from_writer(f);
     if empty {
-        w.write_record(header).map_err(|e| Error::Other(format!("{}: {e}", file.display())))?;
+        w.write_record(header)
+            .map_err(|e| Error::Other(format!("{}: {e}", file.display())))?;
         w.flush().map_err(|e| io_err(file, e))?;
     }
     Ok(w)
@@ -379,19 +407,31 @@ impl Sink {
             dir: dir.to_path_buf(),
             runs: appender(&dir.join(RUNS), &rows::header_of(&rows::example_run()))?,
             pairs: appender(&dir.join(PAIRS), &rows::header_of(&rows::example_pair()))?,
-            components: appender(&dir.join(COMPONENTS), &rows::header_of(&rows::example_component()))?,
+            components: appender(
+                &dir.join(COMPONENTS),
+                &rows::header_of(&rows::example_component()),
+            )?,
         })
     }
 
     fn write(&mut self, out: &CaseOutput) -> Result<()> {
-        fn put<T: serde::Serialize>(w: &mut csv::Writer<File>, rows: &[T], file: &Path) -> Result<()> {
+        fn put<T: serde::Serialize>(
+            w: &mut csv::Writer<File>,
+            rows: &[T],
+            file: &Path,
+        ) -> Result<()> {
             for r in rows {
-                w.serialize(r).map_err(|e| Error::Other(format!("{}: {e}", file.display())))?;
+                w.serialize(r)
+                    .map_err(|e| Error::Other(format!("{}: {e}", file.display())))?;
             }
             w.flush().map_err(|e| io_err(file, e))
         }
         put(&mut self.pairs, &out.pairs, &self.dir.join(PAIRS))?;
-        put(&mut self.components, &out.components, &self.dir.join(COMPONENTS))?;
+        put(
+            &mut self.components,
+            &out.components,
+            &self.dir.join(COMPONENTS),
+        )?;
         put(&mut self.runs, &out.runs, &self.dir.join(RUNS))
     }
 }
@@ -399,7 +439,11 @@ impl Sink {
 const OWN_FILES: [&str; 4] = [RUNS, PAIRS, COMPONENTS, META];
 
 /// Readies the folder; gives the ids of cases already finished (resume) and the old meta.
-fn prepare_folder(opts: &RunOptions, suite: &Suite, meta: &Meta) -> Result<(BTreeSet<String>, Option<Meta>)> {
+fn prepare_folder(
+    opts: &RunOptions,
+    suite: &Suite,
+    meta: &Meta,
+) -> Result<(BTreeSet<String>, Option<Meta>)> {
     let dir = &opts.out;
     let non_empty = dir.is_dir()
         && std::fs::read_dir(dir)
@@ -407,7 +451,10 @@ fn prepare_folder(opts: &RunOptions, suite: &Suite, meta: &Meta) -> Result<(BTre
             .next()
             .is_some();
     if dir.exists() && !dir.is_dir() {
-        return Err(Error::Other(format!("--out {}: exists and is not a folder", dir.display())));
+        return Err(Error::Other(format!(
+            "--out {}: exists and is not a folder",
+            dir.display()
+        )));
     }
     std::fs::create_dir_all(dir).map_err(|e| io_err(dir, e))?;
     if !non_empty {
@@ -438,7 +485,11 @@ fn prepare_folder(opts: &RunOptions, suite: &Suite, meta: &Meta) -> Result<(BTre
         ("suite_hash", &old.suite_hash, &meta.suite_hash),
         ("suite_name", &old.suite_name, &meta.suite_name),
         ("shard", &old.shard, &meta.shard),
-        ("cagebench_version", &old.cagebench_version, &meta.cagebench_version),
+        (
+            "cagebench_version",
+            &old.cagebench_version,
+            &meta.cagebench_version,
+        ),
         ("git_commit", &old.git_commit, &meta.git_commit),
     ] {
         if a != b {
@@ -451,7 +502,10 @@ fn prepare_folder(opts: &RunOptions, suite: &Suite, meta: &Meta) -> Result<(BTre
     let (runs, _) = rows::read_rows_lenient::<RunRow>(&dir.join(RUNS))?;
     let mut repeats: HashMap<&str, BTreeSet<usize>> = HashMap::new();
     for r in &runs {
-        repeats.entry(r.case_id.as_str()).or_default().insert(r.repeat);
+        repeats
+            .entry(r.case_id.as_str())
+            .or_default()
+            .insert(r.repeat);
     }
     let finished: BTreeSet<String> = repeats
         .iter()
@@ -465,10 +519,21 @@ fn prepare_folder(opts: &RunOptions, suite: &Suite, meta: &Meta) -> Result<(BTre
         .filter(|r| finished.contains(&r.case_id) && seen.insert((r.case_id.clone(), r.repeat)))
         .collect();
     let (pairs, _) = rows::read_rows_lenient::<PairRow>(&dir.join(PAIRS))?;
-    let pairs: Vec<PairRow> = pairs.into_iter().filter(|r| finished.contains(&r.case_id)).collect();
+    let pairs: Vec<PairRow> = pairs
+        .into_iter()
+        .filter(|r| finished.contains(&r.case_id))
+        .collect();
     let (comps, _) = rows::read_rows_lenient::<ComponentRow>(&dir.join(COMPONENTS))?;
-    let comps: Vec<ComponentRow> = comps.into_iter().filter(|r| finished.contains(&r.case_id)).collect();
-    Results { runs, pairs, components: comps }.write(dir)?;
+    let comps: Vec<ComponentRow> = comps
+        .into_iter()
+        .filter(|r| finished.contains(&r.case_id))
+        .collect();
+    Results {
+        runs,
+        pairs,
+        components: comps,
+    }
+    .write(dir)?;
     Ok((finished, Some(old)))
 }
 
@@ -486,7 +551,11 @@ fn human(secs: f64) -> String {
     } else if secs < 3600.0 {
         format!("{}m{:02}s", (secs / 60.0) as u64, (secs % 60.0) as u64)
     } else {
-        format!("{}h{:02}m", (secs / 3600.0) as u64, ((secs % 3600.0) / 60.0) as u64)
+        format!(
+            "{}h{:02}m",
+            (secs / 3600.0) as u64,
+            ((secs % 3600.0) / 60.0) as u64
+        )
     }
 }
 
@@ -518,7 +587,9 @@ impl Progress {
             ProgressMode::Bar => {
                 let width = 30;
                 let filled = (self.done * width).checked_div(self.total).unwrap_or(width);
-                let bar: String = (0..width).map(|i| if i < filled { '#' } else { '-' }).collect();
+                let bar: String = (0..width)
+                    .map(|i| if i < filled { '#' } else { '-' })
+                    .collect();
                 let short: String = id.chars().take(48).collect();
                 let _ = write!(
                     e,
@@ -563,11 +634,17 @@ pub fn run_suite_with(opts: &RunOptions, registry: &Registry) -> Result<RunSumma
             if suite.timed {
                 1
             } else {
-                std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1)
+                std::thread::available_parallelism()
+                    .map(|n| n.get())
+                    .unwrap_or(1)
             }
         })
         .max(1);
-    let schedule = if workers == 1 { "sequential" } else { "parallel" };
+    let schedule = if workers == 1 {
+        "sequential"
+    } else {
+        "parallel"
+    };
     let timing_note = if workers == 1 {
         format!(
             "one case at a time; each build used {} thread(s); scene building not timed",
@@ -615,15 +692,24 @@ pub fn run_suite_with(opts: &RunOptions, registry: &Registry) -> Result<RunSumma
     rows::write_meta(&opts.out, &meta)?;
 
     let selected = cases.len();
-    let mut pending: Vec<Case> = cases.into_iter().filter(|c| !finished.contains(&c.id)).collect();
+    let mut pending: Vec<Case> = cases
+        .into_iter()
+        .filter(|c| !finished.contains(&c.id))
+        .collect();
     let skipped = selected - pending.len();
     if let Some(k) = opts.max_cases {
         pending.truncate(k);
     }
     let ctx = Context {
         registry,
-        scenes: pending.iter().map(|c| (c.scene.spec.clone(), OnceLock::new())).collect(),
-        truths: pending.iter().map(|c| (c.scene.spec.clone(), OnceLock::new())).collect(),
+        scenes: pending
+            .iter()
+            .map(|c| (c.scene.spec.clone(), OnceLock::new()))
+            .collect(),
+        truths: pending
+            .iter()
+            .map(|c| (c.scene.spec.clone(), OnceLock::new()))
+            .collect(),
     };
     let mut sink = Sink::open(&opts.out)?;
     let mut progress = Progress::new(opts.progress, pending.len());

@@ -82,7 +82,10 @@ struct MethodFileEntry {
 pub enum SceneSource {
     Family(String),
     /// A scene file: the path as written, and resolved against the suite's folder.
-    File { written: String, path: PathBuf },
+    File {
+        written: String,
+        path: PathBuf,
+    },
 }
 
 /// A validated `[[scene]]` entry.
@@ -156,7 +159,11 @@ pub fn parse_suite(text: &str, file: &str, base: &Path) -> Result<Suite> {
         None => 1,
         Some(r) if (1..=100_000).contains(&r) => r as usize,
         Some(r) => {
-            p.push(FieldProblem::new("repeats", r, "must be between 1 and 100000"));
+            p.push(FieldProblem::new(
+                "repeats",
+                r,
+                "must be between 1 and 100000",
+            ));
             1
         }
     };
@@ -164,7 +171,11 @@ pub fn parse_suite(text: &str, file: &str, base: &Path) -> Result<Suite> {
         None => 1,
         Some(t) if (1..=4096).contains(&t) => t as usize,
         Some(t) => {
-            p.push(FieldProblem::new("threads", t, "must be between 1 and 4096"));
+            p.push(FieldProblem::new(
+                "threads",
+                t,
+                "must be between 1 and 4096",
+            ));
             1
         }
     };
@@ -177,10 +188,18 @@ pub fn parse_suite(text: &str, file: &str, base: &Path) -> Result<Suite> {
         }
     };
     if raw.scene.is_empty() {
-        p.push(FieldProblem::new("scene", "[]", "a suite needs at least one [[scene]]"));
+        p.push(FieldProblem::new(
+            "scene",
+            "[]",
+            "a suite needs at least one [[scene]]",
+        ));
     }
     if raw.method.is_empty() {
-        p.push(FieldProblem::new("method", "[]", "a suite needs at least one [[method]]"));
+        p.push(FieldProblem::new(
+            "method",
+            "[]",
+            "a suite needs at least one [[method]]",
+        ));
     }
 
     let mut scenes = Vec::new();
@@ -189,7 +208,11 @@ pub fn parse_suite(text: &str, file: &str, base: &Path) -> Result<Suite> {
         let source = match (&s.family, &s.file) {
             (Some(f), None) => {
                 if !is_word(f) {
-                    p.push(FieldProblem::new(format!("{at}.family"), format!("{f:?}"), "not a family name"));
+                    p.push(FieldProblem::new(
+                        format!("{at}.family"),
+                        format!("{f:?}"),
+                        "not a family name",
+                    ));
                 }
                 SceneSource::Family(f.clone())
             }
@@ -203,7 +226,11 @@ pub fn parse_suite(text: &str, file: &str, base: &Path) -> Result<Suite> {
                     ));
                 }
                 if f.contains(':') || f.contains(',') {
-                    p.push(FieldProblem::new(format!("{at}.file"), format!("{f:?}"), "must not contain `:` or `,`"));
+                    p.push(FieldProblem::new(
+                        format!("{at}.file"),
+                        format!("{f:?}"),
+                        "must not contain `:` or `,`",
+                    ));
                 }
                 if !s.params.is_empty() || !s.grid.is_empty() {
                     p.push(FieldProblem::new(
@@ -218,24 +245,40 @@ pub fn parse_suite(text: &str, file: &str, base: &Path) -> Result<Suite> {
                 }
             }
             (Some(_), Some(f)) => {
-                p.push(FieldProblem::new(format!("{at}.file"), format!("{f:?}"), "give `family` or `file`, not both"));
+                p.push(FieldProblem::new(
+                    format!("{at}.file"),
+                    format!("{f:?}"),
+                    "give `family` or `file`, not both",
+                ));
                 continue;
             }
             (None, None) => {
-                p.push(FieldProblem::new(at.clone(), "{}", "needs `family` or `file`"));
+                p.push(FieldProblem::new(
+                    at.clone(),
+                    "{}",
+                    "needs `family` or `file`",
+                ));
                 continue;
             }
         };
         let params = values_map(&s.params, &format!("{at}.params"), &mut p);
         let grid = grid_list(&s.grid, &format!("{at}.grid"), &params, &mut p);
-        scenes.push(SceneEntry { source, params, grid });
+        scenes.push(SceneEntry {
+            source,
+            params,
+            grid,
+        });
     }
 
     let mut methods = Vec::new();
     for (i, m) in raw.method.iter().enumerate() {
         let at = format!("method[{i}]");
         if !is_word(&m.name) {
-            p.push(FieldProblem::new(format!("{at}.name"), format!("{:?}", m.name), "not a method name"));
+            p.push(FieldProblem::new(
+                format!("{at}.name"),
+                format!("{:?}", m.name),
+                "not a method name",
+            ));
         }
         let params = values_map(&m.params, &format!("{at}.params"), &mut p);
         let grid = grid_list(&m.grid, &format!("{at}.grid"), &params, &mut p);
@@ -285,13 +328,20 @@ impl Suite {
                 ));
                 continue;
             };
-            let keys = s.params.keys().map(|k| ("params", k)).chain(s.grid.iter().map(|(k, _)| ("grid", k)));
+            let keys = s
+                .params
+                .keys()
+                .map(|k| ("params", k))
+                .chain(s.grid.iter().map(|(k, _)| ("grid", k)));
             for (part, k) in keys {
                 if !fam.keys.iter().any(|x| x == k) {
                     p.push(FieldProblem::new(
                         format!("scene[{i}].{part}.{k}"),
                         k,
-                        format!("unknown key for family `{name}` (known: {})", fam.keys.join(", ")),
+                        format!(
+                            "unknown key for family `{name}` (known: {})",
+                            fam.keys.join(", ")
+                        ),
                     ));
                 }
             }
@@ -307,14 +357,22 @@ impl Suite {
                 continue;
             };
             let specs = method.parameters();
-            let keys = m.params.keys().map(|k| ("params", k)).chain(m.grid.iter().map(|(k, _)| ("grid", k)));
+            let keys = m
+                .params
+                .keys()
+                .map(|k| ("params", k))
+                .chain(m.grid.iter().map(|(k, _)| ("grid", k)));
             for (part, k) in keys {
                 if !specs.iter().any(|s| s.key == k) {
                     let names: Vec<&str> = specs.iter().map(|s| s.key).collect();
                     p.push(FieldProblem::new(
                         format!("method[{i}].{part}.{k}"),
                         k,
-                        format!("unknown key for method `{}` (known: {})", m.name, names.join(", ")),
+                        format!(
+                            "unknown key for method `{}` (known: {})",
+                            m.name,
+                            names.join(", ")
+                        ),
                     ));
                 }
             }
@@ -331,7 +389,9 @@ impl Suite {
 }
 
 fn is_word(s: &str) -> bool {
-    !s.is_empty() && s.chars().all(|c| c.is_ascii_alphanumeric() || "-_".contains(c))
+    !s.is_empty()
+        && s.chars()
+            .all(|c| c.is_ascii_alphanumeric() || "-_".contains(c))
 }
 
 /// A scalar TOML value as the string handed to a family or method.
@@ -342,7 +402,11 @@ fn scalar(v: &toml::Value, field: &str, p: &mut Vec<FieldProblem>) -> Option<Str
         toml::Value::Float(x) if x.is_finite() => x.to_string(),
         toml::Value::Boolean(b) => b.to_string(),
         other => {
-            p.push(FieldProblem::new(field, other.to_string(), "expected a string, number or boolean"));
+            p.push(FieldProblem::new(
+                field,
+                other.to_string(),
+                "expected a string, number or boolean",
+            ));
             return None;
         }
     };
@@ -361,7 +425,11 @@ fn check_key(k: &str, field: &str, p: &mut Vec<FieldProblem>) -> bool {
     if is_word(k) {
         true
     } else {
-        p.push(FieldProblem::new(field, format!("{k:?}"), "a key uses only letters, digits, `-`, `_`"));
+        p.push(FieldProblem::new(
+            field,
+            format!("{k:?}"),
+            "a key uses only letters, digits, `-`, `_`",
+        ));
         false
     }
 }
@@ -396,14 +464,26 @@ fn grid_list(
             continue;
         }
         if fixed.contains_key(k) {
-            p.push(FieldProblem::new(&field, k, "given both in params and in grid"));
+            p.push(FieldProblem::new(
+                &field,
+                k,
+                "given both in params and in grid",
+            ));
         }
         let toml::Value::Array(items) = v else {
-            p.push(FieldProblem::new(&field, v.to_string(), "a grid entry is a list of values"));
+            p.push(FieldProblem::new(
+                &field,
+                v.to_string(),
+                "a grid entry is a list of values",
+            ));
             continue;
         };
         if items.is_empty() {
-            p.push(FieldProblem::new(&field, "[]", "a grid list needs at least one value"));
+            p.push(FieldProblem::new(
+                &field,
+                "[]",
+                "a grid list needs at least one value",
+            ));
             continue;
         }
         let mut values = Vec::new();
@@ -411,7 +491,11 @@ fn grid_list(
             let f = format!("{field}[{j}]");
             if let Some(s) = scalar(item, &f, p) {
                 if values.contains(&s) {
-                    p.push(FieldProblem::new(&f, format!("{s:?}"), "value repeated in the grid"));
+                    p.push(FieldProblem::new(
+                        &f,
+                        format!("{s:?}"),
+                        "value repeated in the grid",
+                    ));
                 } else {
                     values.push(s);
                 }
@@ -458,22 +542,46 @@ grid = { eps_frac = ["0.30", "0.40"] }
     #[test]
     fn errors_name_file_field_and_value() {
         let e = problems(&GOOD.replace("repeats = 2", "repeats = 0"));
-        assert!(e.contains("s.toml") && e.contains("repeats") && e.contains('0'), "{e}");
+        assert!(
+            e.contains("s.toml") && e.contains("repeats") && e.contains('0'),
+            "{e}"
+        );
         let e = problems(&GOOD.replace("repeats = 2", "repeat = 2"));
-        assert!(e.contains("s.toml") && e.contains("unknown field") && e.contains("repeat"), "{e}");
+        assert!(
+            e.contains("s.toml") && e.contains("unknown field") && e.contains("repeat"),
+            "{e}"
+        );
         let e = problems(&GOOD.replace("\"0.40\"", "\"0,40\""));
-        assert!(e.contains("method[0].grid.eps_frac[1]") && e.contains("0,40"), "{e}");
+        assert!(
+            e.contains("method[0].grid.eps_frac[1]") && e.contains("0,40"),
+            "{e}"
+        );
         let e = problems(&GOOD.replace("[\"0.30\", \"0.40\"]", "[]"));
-        assert!(e.contains("method[0].grid.eps_frac") && e.contains("at least one"), "{e}");
-        let e = problems(&GOOD.replace("params = { mode = \"paper\" }", "params = { eps_frac = \"0.3\" }"));
-        assert!(e.contains("method[0].grid.eps_frac") && e.contains("both"), "{e}");
+        assert!(
+            e.contains("method[0].grid.eps_frac") && e.contains("at least one"),
+            "{e}"
+        );
+        let e = problems(&GOOD.replace(
+            "params = { mode = \"paper\" }",
+            "params = { eps_frac = \"0.3\" }",
+        ));
+        assert!(
+            e.contains("method[0].grid.eps_frac") && e.contains("both"),
+            "{e}"
+        );
         let e = problems(&GOOD.replace("family = \"paper\"", "file = \"nosuch.toml\""));
-        assert!(e.contains("scene[0].file") && e.contains("nosuch.toml"), "{e}");
+        assert!(
+            e.contains("scene[0].file") && e.contains("nosuch.toml"),
+            "{e}"
+        );
         let e = problems(&GOOD.replace("\"15\", 10", "\"15\", [1]"));
         assert!(e.contains("scene[0].grid.R[1]"), "{e}");
         let e = problems(&GOOD.replace("\"0.30\", \"0.40\"", "\"0.30\", \"0.30\""));
         assert!(e.contains("repeated"), "{e}");
         let e = problems("name = \"t\"\n");
-        assert!(e.contains("at least one [[scene]]") && e.contains("at least one [[method]]"), "{e}");
+        assert!(
+            e.contains("at least one [[scene]]") && e.contains("at least one [[method]]"),
+            "{e}"
+        );
     }
 }

@@ -77,7 +77,13 @@ impl Table {
                 let mut s = String::from("\\begin{table}[t]\n\\centering\n");
                 s.push_str(&format!("\\caption{{{}}}\n", latex_escape(&self.title)));
                 s.push_str(&format!("\\begin{{tabular}}{{{cols}}}\n\\hline\n"));
-                let line = |r: &[String]| r.iter().map(|c| latex_escape(c)).collect::<Vec<_>>().join(" & ") + " \\\\\n";
+                let line = |r: &[String]| {
+                    r.iter()
+                        .map(|c| latex_escape(c))
+                        .collect::<Vec<_>>()
+                        .join(" & ")
+                        + " \\\\\n"
+                };
                 s.push_str(&line(&self.header));
                 s.push_str("\\hline\n");
                 for r in &self.rows {
@@ -85,7 +91,10 @@ impl Table {
                 }
                 s.push_str("\\hline\n\\end{tabular}\n");
                 for n in &self.notes {
-                    s.push_str(&format!("\\par\\smallskip{{\\footnotesize {}}}\n", latex_escape(n)));
+                    s.push_str(&format!(
+                        "\\par\\smallskip{{\\footnotesize {}}}\n",
+                        latex_escape(n)
+                    ));
                 }
                 s.push_str("\\end{table}\n");
                 s
@@ -107,7 +116,11 @@ pub fn table(name: &str, dir: &Path, format: Format) -> Result<String> {
     let results = Results::load(dir)?;
     let tables = tables(name, &results)?;
     let sep = if format == Format::Csv { "\n" } else { "\n\n" };
-    Ok(tables.iter().map(|t| t.render(format)).collect::<Vec<_>>().join(sep))
+    Ok(tables
+        .iter()
+        .map(|t| t.render(format))
+        .collect::<Vec<_>>()
+        .join(sep))
 }
 
 /// The named table(s) from loaded results.
@@ -128,8 +141,10 @@ pub fn tables(name: &str, r: &Results) -> Result<Vec<Table>> {
         return Err(Error::Other(format!(
             "table `{name}`: no runs in this folder fit it ({})",
             match name {
-                "table1" | "table2" => "needs runs with a scene parameter `R` and a method parameter `eps_frac`",
-                "delta" => "needs runs with a scene parameter `kappa` and a method parameter `eps_frac`",
+                "table1" | "table2" =>
+                    "needs runs with a scene parameter `R` and a method parameter `eps_frac`",
+                "delta" =>
+                    "needs runs with a scene parameter `kappa` and a method parameter `eps_frac`",
                 _ => "needs successful runs",
             }
         )));
@@ -148,7 +163,9 @@ pub fn num_key(s: &str) -> (i8, f64, String) {
 fn sort_num(v: &mut [String]) {
     v.sort_by(|a, b| {
         let (ka, kb) = (num_key(a), num_key(b));
-        ka.0.cmp(&kb.0).then(ka.1.total_cmp(&kb.1)).then(ka.2.cmp(&kb.2))
+        ka.0.cmp(&kb.0)
+            .then(ka.1.total_cmp(&kb.1))
+            .then(ka.2.cmp(&kb.2))
     });
     // `Vec::dedup` needs `&mut Vec`; callers dedup before.
 }
@@ -190,14 +207,30 @@ pub struct CaseRuns<'a> {
 
 impl<'a> CaseRuns<'a> {
     pub fn median_build_ms(&self) -> Option<f64> {
-        median(&self.runs.iter().filter_map(|r| r.build_ms).collect::<Vec<_>>())
+        median(
+            &self
+                .runs
+                .iter()
+                .filter_map(|r| r.build_ms)
+                .collect::<Vec<_>>(),
+        )
     }
     pub fn median_total_ms(&self) -> Option<f64> {
-        median(&self.runs.iter().filter_map(|r| r.total_ms).collect::<Vec<_>>())
+        median(
+            &self
+                .runs
+                .iter()
+                .filter_map(|r| r.total_ms)
+                .collect::<Vec<_>>(),
+        )
     }
     /// Components found, as one number or a range when repeats disagree.
     pub fn components_text(&self) -> String {
-        let c: Vec<usize> = self.runs.iter().filter_map(|r| r.components_found).collect();
+        let c: Vec<usize> = self
+            .runs
+            .iter()
+            .filter_map(|r| r.components_found)
+            .collect();
         match (c.iter().min(), c.iter().max()) {
             (Some(a), Some(b)) if a == b => a.to_string(),
             (Some(a), Some(b)) => format!("{a}-{b}"),
@@ -205,7 +238,10 @@ impl<'a> CaseRuns<'a> {
         }
     }
     pub fn soundness_violations(&self) -> Option<usize> {
-        self.runs.iter().filter_map(|r| r.soundness_violations).max()
+        self.runs
+            .iter()
+            .filter_map(|r| r.soundness_violations)
+            .max()
     }
     pub fn completeness(&self) -> Option<f64> {
         let c: Vec<f64> = self.runs.iter().filter_map(|r| r.completeness).collect();
@@ -221,18 +257,28 @@ impl<'a> CaseRuns<'a> {
 pub fn by_case(r: &Results) -> Vec<CaseRuns<'_>> {
     let mut m: BTreeMap<(usize, &str), Vec<&RunRow>> = BTreeMap::new();
     for row in &r.runs {
-        m.entry((row.case_index, row.case_id.as_str())).or_default().push(row);
+        m.entry((row.case_index, row.case_id.as_str()))
+            .or_default()
+            .push(row);
     }
     m.into_values()
         .map(|mut runs| {
             runs.sort_by_key(|r| r.repeat);
-            CaseRuns { first: runs[0], runs }
+            CaseRuns {
+                first: runs[0],
+                runs,
+            }
         })
         .collect()
 }
 
 /// Rows of one run (case, repeat) of a CSV.
-pub fn of_run<'a, T>(rows: &'a [T], case_id: &str, repeat: usize, get: impl Fn(&T) -> (&str, usize)) -> Vec<&'a T> {
+pub fn of_run<'a, T>(
+    rows: &'a [T],
+    case_id: &str,
+    repeat: usize,
+    get: impl Fn(&T) -> (&str, usize),
+) -> Vec<&'a T> {
     rows.iter()
         .filter(|x| {
             let (c, k) = get(x);
@@ -242,11 +288,15 @@ pub fn of_run<'a, T>(rows: &'a [T], case_id: &str, repeat: usize, get: impl Fn(&
 }
 
 pub fn components_of<'a>(r: &'a Results, case: &CaseRuns) -> Vec<&'a ComponentRow> {
-    of_run(&r.components, &case.first.case_id, case.first.repeat, |c| (c.case_id.as_str(), c.repeat))
+    of_run(&r.components, &case.first.case_id, case.first.repeat, |c| {
+        (c.case_id.as_str(), c.repeat)
+    })
 }
 
 pub fn pairs_of<'a>(r: &'a Results, case: &CaseRuns) -> Vec<&'a PairRow> {
-    of_run(&r.pairs, &case.first.case_id, case.first.repeat, |c| (c.case_id.as_str(), c.repeat))
+    of_run(&r.pairs, &case.first.case_id, case.first.repeat, |c| {
+        (c.case_id.as_str(), c.repeat)
+    })
 }
 
 /// A component's name: its probes' designed regions, else its probes.
@@ -284,7 +334,10 @@ pub fn sweep<'a>(r: &'a Results, scene_key: &str, method_key: &str) -> Vec<Sweep
         if !case.ok() {
             continue;
         }
-        let (Some(sv), Some(mv)) = (case.first.scene_param(scene_key), case.first.method_param(method_key)) else {
+        let (Some(sv), Some(mv)) = (
+            case.first.scene_param(scene_key),
+            case.first.method_param(method_key),
+        ) else {
             continue;
         };
         let g = method_group(case.first, method_key);
@@ -401,7 +454,11 @@ fn table2(r: &Results) -> Vec<Table> {
                 .iter()
                 .map(|(e, cells)| {
                     let mut row = vec![eps_label(e)];
-                    row.extend(labels.iter().map(|l| cells.get(l).cloned().unwrap_or("-".into())));
+                    row.extend(
+                        labels
+                            .iter()
+                            .map(|l| cells.get(l).cloned().unwrap_or("-".into())),
+                    );
                     row
                 })
                 .collect();
@@ -414,7 +471,10 @@ fn table2(r: &Results) -> Vec<Table> {
                 notes.push(format!("Unbounded components: {}.", unbounded.join(", ")));
             }
             Some(Table {
-                title: format!("Table II: volume bounds of the bounded components, R = {rv} ({})", s.group),
+                title: format!(
+                    "Table II: volume bounds of the bounded components, R = {rv} ({})",
+                    s.group
+                ),
                 header,
                 rows,
                 notes,
@@ -465,7 +525,9 @@ fn methods(r: &Results) -> Table {
             .iter()
             .filter(|c| c.bounded)
             .map(|c| match (c.volume_lower, c.volume_upper) {
-                (Some(lo), Some(up)) => format!("{}: [{}, {}]", component_label(c), fmt_sig(lo), fmt_sig(up)),
+                (Some(lo), Some(up)) => {
+                    format!("{}: [{}, {}]", component_label(c), fmt_sig(lo), fmt_sig(up))
+                }
                 _ => format!("{}: -", component_label(c)),
             })
             .collect();
@@ -473,11 +535,21 @@ fn methods(r: &Results) -> Table {
             scene_label(f),
             f.method_label(),
             case.components_text(),
-            f.components_true.map(|c| c.to_string()).unwrap_or("-".into()),
-            case.completeness().map(|c| format!("{c:.3}")).unwrap_or("-".into()),
-            case.soundness_violations().map(|c| c.to_string()).unwrap_or("-".into()),
+            f.components_true
+                .map(|c| c.to_string())
+                .unwrap_or("-".into()),
+            case.completeness()
+                .map(|c| format!("{c:.3}"))
+                .unwrap_or("-".into()),
+            case.soundness_violations()
+                .map(|c| c.to_string())
+                .unwrap_or("-".into()),
             case.median_total_ms().map(fmt_ms).unwrap_or("-".into()),
-            if volumes.is_empty() { "-".into() } else { volumes.join("; ") },
+            if volumes.is_empty() {
+                "-".into()
+            } else {
+                volumes.join("; ")
+            },
         ]);
     }
     Table {
@@ -524,7 +596,9 @@ pub fn delta_cell(pairs: &[&PairRow]) -> DeltaCell {
     if cross.is_empty() {
         return DeltaCell::NoPair;
     }
-    if cross.iter().any(|p| p.verdict == "disconnected" && (p.designed == "connected" || p.truth == "connected")) {
+    if cross.iter().any(|p| {
+        p.verdict == "disconnected" && (p.designed == "connected" || p.truth == "connected")
+    }) {
         return DeltaCell::Unsound;
     }
     if cross.iter().all(|p| p.verdict == "disconnected") {
@@ -592,7 +666,7 @@ fn delta(r: &Results) -> Vec<Table> {
                 rows.push(row);
             }
             let mut theory = vec!["theory: proved below kappa".to_string()];
-            theory.extend(line.iter().map(|l| l.map(|x| format!("{}", fmt_sig(x))).unwrap_or("-".into())));
+            theory.extend(line.iter().map(|l| l.map(fmt_sig).unwrap_or("-".into())));
             rows.push(theory);
             Table {
                 title: format!("Delta-completeness: passage margin kappa x eps ({})", s.group),
@@ -622,9 +696,15 @@ mod tests {
             notes: vec!["n".into()],
         };
         let md = t.render(Format::Markdown);
-        assert!(md.contains("| a | b |") && md.contains("|---|---|") && md.contains("| 1 | x, y |"), "{md}");
+        assert!(
+            md.contains("| a | b |") && md.contains("|---|---|") && md.contains("| 1 | x, y |"),
+            "{md}"
+        );
         let tex = t.render(Format::Latex);
-        assert!(tex.contains("T\\_1 \\& co") && tex.contains("1 & x, y \\\\"), "{tex}");
+        assert!(
+            tex.contains("T\\_1 \\& co") && tex.contains("1 & x, y \\\\"),
+            "{tex}"
+        );
         let csv = t.render(Format::Csv);
         assert_eq!(csv, "a,b\n1,\"x, y\"\n");
     }
@@ -634,7 +714,7 @@ mod tests {
         assert_eq!(fmt_sig(68676.4), "68676");
         assert_eq!(fmt_sig(12.3456), "12.35");
         assert_eq!(fmt_sig(0.012345), "0.01235");
-        assert_eq!(fmt_ms(3.14159), "3.14");
+        assert_eq!(fmt_ms(2.5), "2.50");
         assert_eq!(fmt_ms(1354.2), "1354");
         let mut v = vec!["10".to_string(), "4".to_string(), "15".to_string()];
         sort_num(&mut v);

@@ -1,27 +1,28 @@
 //! The one place where the harness talks to the ground truth of [`crate::truth`] (METHOD.md
-//! section 6): a truth table per scene, and the score of one run against it.
-//!
-//! Not wired yet: `crate::truth` was being written when the harness was; until this adapter
-//! is connected, [`scene_truth`] gives `None` and every score column stays empty.
+//! section 6): a truth table per scene (checked witnesses and designed truth), and the score of
+//! one run against it.
 
 use crate::error::Result;
 use crate::scene::Scene;
 use crate::solve::Report;
+use crate::truth::{score as truth_score, truth_table, TruthOptions, TruthTable};
 
 /// What is known about one scene, computed once per scene and shared by all its runs.
 #[derive(Debug)]
 pub struct SceneTruth {
-    /// Truth of each probe pair `(a, b)` as a word (`connected`, `disconnected`, `unknown`).
-    pairs: Vec<(String, String, String)>,
+    table: TruthTable,
 }
 
 impl SceneTruth {
-    /// The truth of the probe pair, in either order.
-    pub fn pair(&self, a: &str, b: &str) -> Option<&str> {
-        self.pairs
+    /// The truth of the probe pair, in either order, as a word (`connected`, `disconnected`,
+    /// `unknown`, `collision`).
+    pub fn pair(&self, a: &str, b: &str) -> Option<String> {
+        self.table
+            .pairs
             .iter()
-            .find(|(x, y, _)| (x == a && y == b) || (x == b && y == a))
-            .map(|(_, _, t)| t.as_str())
+            .find(|p| (p.a == a && p.b == b) || (p.a == b && p.b == a))
+            .and_then(|p| serde_json::to_value(p.status).ok())
+            .and_then(|v| v.as_str().map(str::to_string))
     }
 }
 
@@ -37,16 +38,25 @@ pub struct RunScore {
 
 /// Whether ground truth is available in this build.
 pub fn available() -> bool {
-    false
+    true
 }
 
-/// The truth table of a scene (`seed` drives the witness planner), `None` while unavailable.
-pub fn scene_truth(_scene: &Scene, _seed: u64) -> Result<Option<SceneTruth>> {
-    let _ = SceneTruth { pairs: Vec::new() };
-    Ok(None)
+/// The truth table of a scene; `seed` drives the witness planner.
+pub fn scene_truth(scene: &Scene, seed: u64) -> Result<Option<SceneTruth>> {
+    let mut options = TruthOptions::default();
+    options.witness.seed = seed;
+    options.witness_designed_disconnected.seed = seed ^ 0x5eed;
+    Ok(Some(SceneTruth {
+        table: truth_table(scene, &options),
+    }))
 }
 
 /// The score of a run against its scene's truth.
-pub fn score(_scene: &Scene, _truth: &SceneTruth, _report: &Report) -> Option<RunScore> {
-    None
+pub fn score(_scene: &Scene, truth: &SceneTruth, report: &Report) -> Option<RunScore> {
+    let s = truth_score(report, &truth.table);
+    Some(RunScore {
+        soundness_violations: s.soundness_violations,
+        completeness: s.completeness,
+        components_true: s.components_true,
+    })
 }

@@ -67,12 +67,31 @@ pub fn triangles_overlap(a: &[[f64; 2]; 3], b: &[[f64; 2]; 3]) -> bool {
 /// The closed triangle lies in the open interior of the counter-clockwise convex `hull`
 /// (i.e. it misses the closed outer region). An empty hull has an empty interior.
 pub fn inside_open_hull(t: &[[f64; 2]; 3], hull: &[[f64; 2]]) -> bool {
-    if hull.len() < 3 {
+    t.iter().all(|&v| strictly_inside_convex(hull, v))
+}
+
+/// `p` is strictly inside the counter-clockwise convex polygon `h` (collinear vertices
+/// allowed). Exact, O(log n): `p` must be strictly left of the two edges at `h[0]`; a binary
+/// search over the fan of rays from `h[0]` (monotone in angle for a convex polygon) finds the
+/// wedge `h[0], h[i], h[i + 1]` holding `p`, which must then be strictly left of `h[i] h[i+1]`.
+pub fn strictly_inside_convex(h: &[[f64; 2]], p: [f64; 2]) -> bool {
+    let n = h.len();
+    if n < 3 {
         return false;
     }
-    t.iter().all(|&v| {
-        (0..hull.len()).all(|i| orient(hull[i], hull[(i + 1) % hull.len()], v) > 0.0)
-    })
+    if orient(h[0], h[1], p) <= 0.0 || orient(h[n - 1], h[0], p) <= 0.0 {
+        return false;
+    }
+    let (mut lo, mut hi) = (1usize, n - 1);
+    while hi - lo > 1 {
+        let mid = (lo + hi) / 2;
+        if orient(h[0], h[mid], p) >= 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    orient(h[lo], h[lo + 1], p) > 0.0
 }
 
 /// Normalises a triangle to counter-clockwise order.
@@ -193,5 +212,29 @@ mod tests {
         assert!(inside_open_hull(&[[1.0, 1.0], [2.0, 1.0], [1.0, 2.0]], &hull));
         assert!(!inside_open_hull(&[[0.0, 1.0], [2.0, 1.0], [1.0, 2.0]], &hull));
         assert!(!inside_open_hull(&[[1.0, 1.0], [2.0, 1.0], [1.0, 2.0]], &[]));
+    }
+
+    #[test]
+    fn fan_test_agrees_with_brute_force() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        for n in [3usize, 4, 7, 30] {
+            // A convex polygon with some collinear vertices (points on a square's sides too).
+            let mut h: Vec<[f64; 2]> = (0..n)
+                .map(|k| {
+                    let a = std::f64::consts::TAU * k as f64 / n as f64;
+                    [3.0 * a.cos(), 2.0 * a.sin()]
+                })
+                .collect();
+            if n == 4 {
+                h = vec![[0.0, 0.0], [1.0, 0.0], [2.0, 0.0], [2.0, 2.0], [1.0, 2.0], [0.0, 2.0], [0.0, 1.0]];
+            }
+            for _ in 0..4000 {
+                let p = [rng.random_range(-3.5..3.5), rng.random_range(-2.5..2.5)];
+                let p = if rng.random_range(0..4) == 0 { h[rng.random_range(0..h.len())] } else { p };
+                let brute = (0..h.len()).all(|i| orient(h[i], h[(i + 1) % h.len()], p) > 0.0);
+                assert_eq!(strictly_inside_convex(&h, p), brute, "{h:?} {p:?}");
+            }
+        }
     }
 }

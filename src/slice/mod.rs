@@ -37,7 +37,7 @@ pub const DEFAULT_TOLERANCE: f64 = 1e-9;
 /// Default cap on the slice count.
 pub const DEFAULT_MAX_SLICES: usize = 100_000;
 /// Default subdivision depth of the volume quadrature.
-pub const DEFAULT_VOLUME_DEPTH: u32 = 4;
+pub const DEFAULT_VOLUME_DEPTH: u32 = 3;
 /// Default of `prune_margin`: drop a collision disc when a ball of twice its radius is buried.
 pub const DEFAULT_PRUNE_MARGIN: f64 = 1.0;
 /// Cell budget of the pruning depth grid.

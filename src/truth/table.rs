@@ -90,6 +90,10 @@ pub struct EscapeTruth {
 pub struct TruthOptions {
     /// Options of every witness search (each search gets its own seed derived from `seed`).
     pub witness: WitnessOptions,
+    /// Options of the searches that designed truth expects to fail (ball-model searches across
+    /// designed walls, the generator-bug search): a smaller budget (default 20000 iterations,
+    /// 0.25 s).
+    pub witness_designed_disconnected: WitnessOptions,
     /// Also search polygon witnesses where designed truth says disconnected (or caged): the
     /// search for generator bugs. Ball-model witnesses are always searched there, since
     /// designed disconnection does not hold for the ball model (default false).
@@ -104,6 +108,11 @@ impl Default for TruthOptions {
             witness: WitnessOptions {
                 max_iterations: 30_000,
                 max_time: 0.5,
+                ..WitnessOptions::default()
+            },
+            witness_designed_disconnected: WitnessOptions {
+                max_iterations: 20_000,
+                max_time: 0.25,
                 ..WitnessOptions::default()
             },
             search_designed_disconnected: false,
@@ -222,17 +231,26 @@ fn search_geometry(
     seed_base: u64,
     skip_pair: &dyn Fn(usize, usize) -> bool,
     skip_escape: &dyn Fn(usize) -> bool,
+    designed: &Designed,
     stats: &mut SearchStats,
 ) {
     let n = scene.probes.len();
     let mut searches = 0u64;
-    let run = |stats: &mut SearchStats, f: &dyn Fn(&WitnessOptions) -> bool, searches: &mut u64| {
+    let run = |stats: &mut SearchStats,
+               f: &dyn Fn(&WitnessOptions) -> bool,
+               searches: &mut u64,
+               expect_fail: bool| {
+        let base = if expect_fail {
+            &options.witness_designed_disconnected
+        } else {
+            &options.witness
+        };
         let opts = WitnessOptions {
             seed: seed_base
                 .wrapping_add(*searches)
                 .wrapping_mul(0x9E37_79B9_7F4A_7C15)
                 ^ options.witness.seed,
-            ..options.witness.clone()
+            ..base.clone()
         };
         *searches += 1;
         let t = Instant::now();
@@ -260,10 +278,12 @@ fn search_geometry(
                 continue;
             }
             let (a, b) = (scene.probes[i].pose, scene.probes[j].pose);
+            let expect_fail = designed.pair(i, j) == Some(false);
             let ok = run(
                 stats,
                 &|o| planner.path(&a, &b, o).is_witness(),
                 &mut searches,
+                expect_fail,
             );
             if ok {
                 uf.union(i, j);
@@ -281,10 +301,12 @@ fn search_geometry(
             continue; // its class already tried
         }
         let a = scene.probes[i].pose;
+        let expect_fail = designed.escapes(i) == Some(false);
         if run(
             stats,
             &|o| planner.escape(&a, o).is_witness(),
             &mut searches,
+            expect_fail,
         ) {
             uf.union(i, n);
         }
@@ -359,6 +381,7 @@ pub fn truth_table(scene: &Scene, options: &TruthOptions) -> TruthTable {
         1,
         &|i, j| skip_designed && designed.pair(i, j) == Some(false),
         &|i| skip_designed && designed.escapes(i) == Some(false),
+        &designed,
         &mut st,
     );
     stats.insert("polygons".to_string(), st);
@@ -385,6 +408,7 @@ pub fn truth_table(scene: &Scene, options: &TruthOptions) -> TruthTable {
         1 << 32,
         &|_, _| same_geometry,
         &|_| same_geometry,
+        &designed,
         &mut st,
     );
     stats.insert("ball".to_string(), st);

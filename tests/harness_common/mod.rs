@@ -2,13 +2,13 @@
 //! any method behind the trait, so its tests do not depend on the real ones.
 #![allow(dead_code)]
 
+use cagebench::geometry::Pose;
 use cagebench::harness::{FamilyInfo, Registry};
 use cagebench::method::{
-    ComponentInfo, Location, Method, ParamReader, ParamSpec, ParamValue, Params, Prepared, Solution,
-    VolumeBounds,
+    ComponentInfo, Location, Method, ParamReader, ParamSpec, ParamValue, Params, Prepared,
+    Solution, VolumeBounds,
 };
 use cagebench::scene::{parse_scene_toml, Scene, SceneSource};
-use cagebench::geometry::Pose;
 use cagebench::{Error, Result};
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -19,13 +19,23 @@ use std::path::Path;
 pub fn mock_scene(spec: &str) -> Result<Scene> {
     let (name, given) = cagebench::families::parse_spec(spec)?;
     if name != "mock" {
-        return Err(Error::UnknownFamily { name, known: "mock".into() });
+        return Err(Error::UnknownFamily {
+            name,
+            known: "mock".into(),
+        });
     }
-    let mut values: BTreeMap<String, String> =
-        [("kappa", "-1"), ("R", "4"), ("seed", "0")].iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
+    let mut values: BTreeMap<String, String> = [("kappa", "-1"), ("R", "4"), ("seed", "0")]
+        .iter()
+        .map(|(k, v)| (k.to_string(), v.to_string()))
+        .collect();
     for (k, v) in given {
         if !values.contains_key(&k) {
-            return Err(Error::BadParameter { spec: spec.into(), key: k, value: v, reason: "unknown key".into() });
+            return Err(Error::BadParameter {
+                spec: spec.into(),
+                key: k,
+                value: v,
+                reason: "unknown key".into(),
+            });
         }
         values.insert(k, v);
     }
@@ -35,7 +45,11 @@ pub fn mock_scene(spec: &str) -> Result<Scene> {
         value: values["kappa"].clone(),
         reason: "not a number".into(),
     })?;
-    let connected = if kappa >= 0.0 { "connected = [[\"a\", \"b\"]]" } else { "" };
+    let connected = if kappa >= 0.0 {
+        "connected = [[\"a\", \"b\"]]"
+    } else {
+        ""
+    };
     let text = format!(
         r#"
 name = "mock"
@@ -69,7 +83,10 @@ regions = [{{ name = "a", bounded = true }}, {{ name = "b", bounded = false }}]
     );
     let mut s = parse_scene_toml(&text, "mock.toml")?;
     s.name = format!("mock kappa={kappa}");
-    s.source = SceneSource::Family { family: "mock".into(), params: values };
+    s.source = SceneSource::Family {
+        family: "mock".into(),
+        params: values,
+    };
     Ok(s)
 }
 
@@ -98,26 +115,60 @@ impl Method for MockMethod {
     }
     fn parameters(&self) -> Vec<ParamSpec> {
         vec![
-            ParamSpec { key: "cut", default: Some(ParamValue::Float(50.0)), doc: "x of the cut" },
-            ParamSpec { key: "eps_frac", default: None, doc: "delta sweep" },
-            ParamSpec { key: "seed", default: Some(ParamValue::Int(0)), doc: "seed" },
-            ParamSpec { key: "fail", default: Some(ParamValue::Bool(false)), doc: "refuse" },
+            ParamSpec {
+                key: "cut",
+                default: Some(ParamValue::Float(50.0)),
+                doc: "x of the cut",
+            },
+            ParamSpec {
+                key: "eps_frac",
+                default: None,
+                doc: "delta sweep",
+            },
+            ParamSpec {
+                key: "seed",
+                default: Some(ParamValue::Int(0)),
+                doc: "seed",
+            },
+            ParamSpec {
+                key: "fail",
+                default: Some(ParamValue::Bool(false)),
+                doc: "refuse",
+            },
         ]
     }
-    fn prepare(&self, scene: &Scene, given: &BTreeMap<String, String>) -> Result<Box<dyn Prepared>> {
-        let r = ParamReader { method: "mock", given };
+    fn prepare(
+        &self,
+        scene: &Scene,
+        given: &BTreeMap<String, String>,
+    ) -> Result<Box<dyn Prepared>> {
+        let r = ParamReader {
+            method: "mock",
+            given,
+        };
         r.check_known(&self.parameters())?;
         if r.bool("fail")?.unwrap_or(false) {
-            return Err(Error::Refused { method: "mock".into(), scene: scene.name.clone(), reason: "asked to fail".into() });
+            return Err(Error::Refused {
+                method: "mock".into(),
+                scene: scene.name.clone(),
+                reason: "asked to fail".into(),
+            });
         }
         let cut = r.f64("cut")?.unwrap_or(50.0);
         let mut params = Params::new();
         params.insert("cut".into(), ParamValue::Float(cut));
-        params.insert("seed".into(), ParamValue::Int(r.u64("seed")?.unwrap_or(0) as i64));
+        params.insert(
+            "seed".into(),
+            ParamValue::Int(r.u64("seed")?.unwrap_or(0) as i64),
+        );
         let mut split = true;
         if let Some(e) = r.f64("eps_frac")? {
             params.insert("eps_frac".into(), ParamValue::Float(e));
-            let kappa: f64 = scene.name.trim_start_matches("mock kappa=").parse().unwrap_or(0.0);
+            let kappa: f64 = scene
+                .name
+                .trim_start_matches("mock kappa=")
+                .parse()
+                .unwrap_or(0.0);
             split = kappa < -2.0 * e * scene.object.min_radius();
         }
         Ok(Box::new(MockPrepared { cut, split, params }))
@@ -129,7 +180,10 @@ impl Prepared for MockPrepared {
         self.params.clone()
     }
     fn build(self: Box<Self>, _threads: usize) -> Result<Box<dyn Solution>> {
-        Ok(Box::new(MockSolution { cut: self.cut, split: self.split }))
+        Ok(Box::new(MockSolution {
+            cut: self.cut,
+            split: self.split,
+        }))
     }
 }
 
@@ -145,7 +199,10 @@ impl Solution for MockSolution {
         ComponentInfo { bounded: id == 0 }
     }
     fn volume_bounds(&self, id: usize) -> Option<VolumeBounds> {
-        (id == 0).then_some(VolumeBounds { lower: 100.0, upper: 120.0 + self.cut })
+        (id == 0).then_some(VolumeBounds {
+            lower: 100.0,
+            upper: 120.0 + self.cut,
+        })
     }
     fn stage_timings(&self) -> Vec<(String, f64)> {
         vec![("cut".to_string(), 0.001)]
@@ -158,7 +215,10 @@ impl Solution for MockSolution {
 pub fn registry() -> Registry {
     Registry {
         methods: vec![Box::new(MockMethod)],
-        families: vec![FamilyInfo { name: "mock".into(), keys: vec!["kappa".into(), "R".into(), "seed".into()] }],
+        families: vec![FamilyInfo {
+            name: "mock".into(),
+            keys: vec!["kappa".into(), "R".into(), "seed".into()],
+        }],
         loader: Box::new(mock_scene),
     }
 }
