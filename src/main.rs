@@ -130,9 +130,9 @@ enum Command {
     /// Find a certified witness path (to a configuration, or an escape) and check it.
     Witness {
         scene: String,
-        #[arg(long, value_name = "X,Y,THETA")]
+        #[arg(long, allow_hyphen_values = true, value_name = "X,Y,THETA")]
         from: String,
-        #[arg(long, value_name = "X,Y,THETA", conflicts_with = "escape", required_unless_present = "escape")]
+        #[arg(long, allow_hyphen_values = true, value_name = "X,Y,THETA", conflicts_with = "escape", required_unless_present = "escape")]
         to: Option<String>,
         /// Search an escape to infinity instead of a path to --to.
         #[arg(long)]
@@ -157,11 +157,11 @@ enum Command {
     /// Ask one question: are two configurations disconnected, or is one caged?
     Query {
         scene: String,
-        #[arg(long, value_name = "X,Y,THETA", requires = "to", conflicts_with = "caged")]
+        #[arg(long, allow_hyphen_values = true, value_name = "X,Y,THETA", requires = "to", conflicts_with = "caged")]
         from: Option<String>,
-        #[arg(long, value_name = "X,Y,THETA")]
+        #[arg(long, allow_hyphen_values = true, value_name = "X,Y,THETA")]
         to: Option<String>,
-        #[arg(long, value_name = "X,Y,THETA")]
+        #[arg(long, allow_hyphen_values = true, value_name = "X,Y,THETA")]
         caged: Option<String>,
         #[command(flatten)]
         method: MethodArgs,

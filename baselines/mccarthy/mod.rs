@@ -5,8 +5,9 @@
 //! Pipeline (one module per stage):
 //! 1. [`sampling`]: seeded samples of `(x, y, theta)` over the scene bounds grown by the
 //!    object's `diam` (so the box's sides are collision-free) times `[0, 2 pi)`.
-//! 2. collision: for each sample in collision (ball model, R-tree), the penetration bound
-//!    `pd`; in the lifted metric `(x, y, rho theta)` the open ball of radius `pd / sqrt(2)` is
+//! 2. [`depth`]: for each sample in collision (ball model, R-tree), a certified penetration
+//!    `pd` (by default the depth in the union of grown obstacle discs; `depth=pair` for the
+//!    max pair overlap that METHOD.md names); in the lifted metric `(x, y, rho theta)` the open ball of radius `pd / sqrt(2)` is
 //!    in collision, because every object point moves at most
 //!    `|dt| + 2 sin(|dth| / 2) rho <= |dt| + rho |dth| <= sqrt(2) |(dt, rho dth)|`; we keep
 //!    `pd / sqrt(2) - tol`. Free samples get radius 0.
@@ -22,9 +23,9 @@
 pub mod complex;
 pub mod coverage;
 pub mod delaunay;
+pub mod depth;
 pub mod sampling;
 
-use crate::collision::BallModel;
 use crate::error::{Error, Result};
 use crate::geometry::{wrap_angle, Bounds, Pose};
 use crate::method::{
@@ -32,6 +33,7 @@ use crate::method::{
     VolumeBounds,
 };
 use crate::scene::Scene;
+use depth::{Depth, Penetration};
 use complex::{Complex, ComplexOptions, LiftedBox, LiftedLocation, LiftedPoints, Seam};
 use rayon::prelude::*;
 use sampling::{sample_box, Sampler};
@@ -57,6 +59,7 @@ pub struct McCarthySettings {
     pub seed: u64,
     pub sampler: Sampler,
     pub seam: Seam,
+    pub depth: Depth,
     /// Relative tolerance; `tol = tolerance x scene scale`.
     pub tolerance: f64,
     pub tol: f64,
@@ -72,7 +75,7 @@ pub struct McCarthySettings {
 /// Prepared on one scene.
 pub struct McCarthyPrepared {
     pub settings: McCarthySettings,
-    ball: BallModel,
+    pen: Penetration,
 }
 
 impl McCarthyMethod {
@@ -97,6 +100,11 @@ impl McCarthyMethod {
                 key: "seam",
                 default: Some(ParamValue::Str("periodic".into())),
                 doc: "periodic: theta wraps (seam planes matched); open: ablation, the seam counts as an exit (sound, loses cages that need a full turn)",
+            },
+            ParamSpec {
+                key: "depth",
+                default: Some(ParamValue::Str("union".into())),
+                doc: "certified penetration: union = depth of each object disc centre in the union of grown obstacle discs (within r + R_max); pair = METHOD.md's max pair overlap r_i + R_j - |c_i - X_j| (much smaller with sparse cover discs)",
             },
             ParamSpec {
                 key: "tolerance",
@@ -133,6 +141,10 @@ impl McCarthyMethod {
         let seam = match rd.choice("seam", &["periodic", "open"])?.as_deref() {
             Some("open") => Seam::Open,
             _ => Seam::Periodic,
+        };
+        let depth = match rd.choice("depth", &["union", "pair"])?.as_deref() {
+            Some("pair") => Depth::Pair,
+            _ => Depth::Union,
         };
         let tolerance = rd.positive_f64("tolerance")?.unwrap_or(DEFAULT_TOLERANCE);
         let object = &scene.object;
@@ -173,6 +185,7 @@ impl McCarthyMethod {
             seed,
             sampler,
             seam,
+            depth,
             tolerance,
             tol,
             rho_lift,
@@ -206,9 +219,10 @@ fn ms(t: Instant) -> f64 {
 
 impl McCarthyPrepared {
     pub fn new(scene: &Scene, given: &BTreeMap<String, String>) -> Result<McCarthyPrepared> {
+        let settings = McCarthyMethod::settings(scene, given)?;
         Ok(McCarthyPrepared {
-            settings: McCarthyMethod::settings(scene, given)?,
-            ball: BallModel::new(scene),
+            pen: Penetration::new(&scene.obstacles.discs, &scene.object.discs, settings.depth, settings.tol),
+            settings,
         })
     }
 
@@ -246,11 +260,9 @@ impl McCarthyPrepared {
 
         let t1 = Instant::now();
         let radius_at = |x: f64, y: f64, theta: f64| -> (bool, f64) {
-            let sd = self.ball.signed_distance(&Pose::new(x, y, theta));
-            if sd < 0.0 {
-                (true, (-sd / std::f64::consts::SQRT_2 - s.tol).max(0.0))
-            } else {
-                (false, 0.0)
+            match self.pen.at(&Pose::new(x, y, theta)) {
+                Some(pd) => (true, (pd / std::f64::consts::SQRT_2 - s.tol).max(0.0)),
+                None => (false, 0.0),
             }
         };
         let hits: Vec<(bool, f64)> = poses.par_iter().map(|p| radius_at(p[0], p[1], p[2])).collect();
@@ -300,7 +312,7 @@ impl McCarthyPrepared {
                 "walk_fallbacks": cx.triangulation().fallback_scans(),
             }),
             complex: cx,
-            ball: self.ball,
+            pen: self.pen,
             rho_lift: s.rho_lift,
             timings: vec![
                 ("sample".into(), sample_ms),
@@ -326,6 +338,7 @@ impl Prepared for McCarthyPrepared {
                 Seam::Open => "open".into(),
             }),
         );
+        p.insert("depth".into(), ParamValue::Str(s.depth.name().into()));
         p.insert("tolerance".into(), ParamValue::Float(s.tolerance));
         p.insert("tol".into(), ParamValue::Float(s.tol));
         p.insert("rho_lift".into(), ParamValue::Float(s.rho_lift));
@@ -345,7 +358,7 @@ impl Prepared for McCarthyPrepared {
 /// A built McCarthy-style approximation.
 pub struct McCarthySolution {
     complex: Complex,
-    ball: BallModel,
+    pen: Penetration,
     rho_lift: f64,
     timings: Vec<(String, f64)>,
     stats: serde_json::Value,
@@ -368,7 +381,7 @@ impl Solution for McCarthySolution {
     /// that is free yet inside a covered tetrahedron cannot happen (the balls are certified);
     /// should rounding ever produce one, it is given infinity's component.
     fn locate(&self, pose: &Pose) -> Location {
-        if self.ball.in_collision(pose) {
+        if self.pen.at(pose).is_some() {
             return Location::Collision;
         }
         match self.complex.locate(&self.lift(pose)) {
