@@ -167,7 +167,7 @@ impl Family for Paper {
         // ending at the centres of two posts (discs of radius 0.45 thick on the wall's
         // mid-line) whose facing sides are exactly g apart.
         let mut wall = |x0: f64, thick: f64, lo: f64, hi: f64, g: f64, post: bool| {
-            let rp = if post { (POST_FRAC * thick).min(post_cap) } else { 0.0 };
+            let rp = if post { (POST_FRAC * thick).min(post_cap).min(big_r) } else { 0.0 };
             let (yl, yh) = (Y_PASS - 0.5 * g - rp, Y_PASS + 0.5 * g + rp);
             polygons.push(Polygon::rect(x0, lo, x0 + thick, yl));
             polygons.push(Polygon::rect(x0, yh, x0 + thick, hi));
@@ -177,7 +177,7 @@ impl Family for Paper {
                 posts.push(Disc::new(xm, yh, rp));
             }
         };
-        wall(x3, T_OUT, y_lo, y_hi, g34, false);
+        wall(x3, T_OUT, y_lo, y_hi, g34, true);
         wall(x1, T12, ji_lo, ji_hi, g12, false);
         wall(x2, T23, ji_lo, ji_hi, g23, false);
         let polygons: Vec<Polygon> = polygons.iter().map(|p| p.translated(ox, oy)).collect();

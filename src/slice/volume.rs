@@ -46,16 +46,20 @@ pub struct SliceGeometry<'a> {
 }
 
 impl SliceGeometry<'_> {
-    /// Smallest clearance over the object discs at `(c, phi)` with radii `r_i + grow(i)`.
-    fn clearance(&self, c: &P2, grow: impl Fn(&Disc) -> f64) -> f64 {
+    /// Whether every object disc at `(c, phi)` with radius `r_i + grow(i)` clears the
+    /// obstacles by at least `at_least` (`all`), or some disc clears them by at most `at_least`
+    /// (`!all`: used with a negative bound for "penetrates by more than"). Stops early.
+    fn clearance_test(&self, c: &P2, grow: impl Fn(&Disc) -> f64, at_least: f64, all: bool) -> bool {
         let (s, co) = self.phi.sin_cos();
-        self.object
-            .iter()
-            .map(|d| {
-                let p = P2::new(c.x + co * d.x - s * d.y, c.y + s * d.x + co * d.y);
-                self.ball.disc_signed_distance(&p, d.r + grow(d))
-            })
-            .fold(f64::INFINITY, f64::min)
+        let mut it = self.object.iter().map(|d| {
+            let p = P2::new(c.x + co * d.x - s * d.y, c.y + s * d.x + co * d.y);
+            self.ball.disc_signed_distance(&p, d.r + grow(d))
+        });
+        if all {
+            it.all(|x| x >= at_least)
+        } else {
+            it.any(|x| x <= at_least)
+        }
     }
 
     fn classify(&self, t: [[f64; 2]; 3], depth: u32, out: &mut AreaBounds) {
@@ -74,14 +78,12 @@ impl SliceGeometry<'_> {
             .map(|v| (v[0] - c.x).hypot(v[1] - c.y))
             .fold(0.0, f64::max);
         let chord = 2.0 * (self.reach / 2.0).sin();
-        let free = self.clearance(&c, |d| chord * d.x.hypot(d.y));
-        if free >= rho_t + self.tol {
+        if self.clearance_test(&c, |d| chord * d.x.hypot(d.y), rho_t + self.tol, true) {
             out.lower += area;
             out.upper += area;
             return;
         }
-        let core = self.clearance(&c, |_| -self.shrink);
-        if core <= -(rho_t + self.tol) {
+        if self.clearance_test(&c, |_| -self.shrink, -(rho_t + self.tol), false) {
             return;
         }
         if depth == 0 {

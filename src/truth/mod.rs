@@ -79,14 +79,14 @@ impl std::str::FromStr for Geometry {
 /// object from the obstacles (<= 0 in collision or contact).
 pub enum ClearanceModel {
     Ball(BallModel),
-    Polygons(PolygonModel),
+    Polygons(Box<PolygonModel>),
 }
 
 impl ClearanceModel {
     pub fn new(scene: &Scene, geometry: Geometry) -> Self {
         match geometry {
             Geometry::Ball => ClearanceModel::Ball(BallModel::new(scene)),
-            Geometry::Polygons => ClearanceModel::Polygons(PolygonModel::new(scene)),
+            Geometry::Polygons => ClearanceModel::Polygons(Box::new(PolygonModel::new(scene))),
         }
     }
 

@@ -458,19 +458,18 @@ pub fn truth_table(scene: &Scene, options: &TruthOptions) -> TruthTable {
         }
     }
     let mut escapes = Vec::new();
-    for i in 0..n {
+    for (i, name) in names.iter().enumerate() {
         let d = designed.escapes(i);
         let polygons = fact(&poly_free, &mut poly_uf, i, n, d, true);
         let ball = fact(&ball_free, &mut ball_uf, i, n, d, false);
         if d == Some(false) && polygons.status == TruthStatus::Connected {
             conflicts.push(format!(
-                "probe `{}`: a checked polygon escape leaves a designed cage",
-                names[i]
+                "probe `{name}`: a checked polygon escape leaves a designed cage"
             ));
         }
         let (status, source, holds_for) = headline(polygons, ball);
         escapes.push(EscapeTruth {
-            probe: names[i].to_string(),
+            probe: name.to_string(),
             status,
             source,
             holds_for,
