@@ -127,6 +127,16 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Run an experiment suite into a result folder.
+    Run(cagebench::harness::cli::RunArgs),
+    /// Merge shard result folders (their meta must agree).
+    Merge(cagebench::harness::cli::MergeArgs),
+    /// Print a table (table1, table2, methods, delta) computed from a result folder's CSVs.
+    Table(cagebench::harness::cli::TableArgs),
+    /// Draw a figure (time-eps, components-eps, volume-eps, delta, time-completeness) as SVG.
+    Plot(cagebench::harness::cli::PlotArgs),
+    /// Compare two result folders; exit 1 on a regression.
+    Compare(cagebench::harness::cli::CompareArgs),
     /// Find a certified witness path (to a configuration, or an escape) and check it.
     Witness {
         scene: String,
@@ -196,13 +206,18 @@ fn write_file(path: &str, text: &str) -> Result<()> {
     std::fs::write(path, text).with_context(|| format!("cannot write {path}"))
 }
 
-fn print_json<T: serde::Serialize>(out: &mut String, v: &T) -> Result<()> {
+fn print_json<T: serde::Serialize>(out: &mut String, v: &T) -> Result<i32> {
     outln!(out, "{}", serde_json::to_string_pretty(v)?);
-    Ok(())
+    Ok(0)
 }
 
-fn run(cli: Cli, out: &mut String) -> Result<()> {
+fn run(cli: Cli, out: &mut String) -> Result<i32> {
     match cli.command {
+        Command::Run(a) => return cagebench::harness::cli::main_run(&a),
+        Command::Merge(a) => return cagebench::harness::cli::main_merge(&a),
+        Command::Table(a) => return cagebench::harness::cli::main_table(&a),
+        Command::Plot(a) => return cagebench::harness::cli::main_plot(&a),
+        Command::Compare(a) => return cagebench::harness::cli::main_compare(&a),
         Command::Scenes { json } => {
             let fams = families();
             if json {
@@ -464,7 +479,7 @@ fn run(cli: Cli, out: &mut String) -> Result<()> {
             outln!(out, "{}", value["verdict"].as_str().unwrap_or("?"));
         }
     }
-    Ok(())
+    Ok(0)
 }
 
 fn component_of(l: cagebench::method::Location) -> Option<usize> {
@@ -489,8 +504,12 @@ fn main() {
     let mut out = String::new();
     let result = run(cli, &mut out);
     flush(&out);
-    if let Err(e) = result {
-        eprintln!("error: {e:#}");
-        std::process::exit(2);
+    match result {
+        Ok(0) => {}
+        Ok(code) => std::process::exit(code),
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            std::process::exit(2);
+        }
     }
 }

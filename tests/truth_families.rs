@@ -193,3 +193,55 @@ fn family_witnesses_recheck_and_tampering_is_caught() {
         }
     }
 }
+
+/// Witness search times over repeated seeded runs (reported, not asserted):
+/// `cargo test --release --test truth_families witness_search_times -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn witness_search_times() {
+    for spec in specs() {
+        let scene = build_family(&spec).unwrap();
+        let mut pair_ms = Vec::new();
+        let mut escape_ms = Vec::new();
+        let mut failures = 0;
+        for seed in 0..10 {
+            let o = WitnessOptions::default().with_seed(seed);
+            for (i, a) in scene.probes.iter().enumerate() {
+                for b in scene.probes.iter().skip(i + 1) {
+                    if a.region.is_some() && a.region == b.region {
+                        let w = find_path(&scene, &a.pose, &b.pose, Geometry::Polygons, &o);
+                        failures += usize::from(!w.is_witness());
+                        pair_ms.push(w.time_ms);
+                    }
+                }
+                let unbounded = a
+                    .region
+                    .as_deref()
+                    .and_then(|r| scene.truth.region(r))
+                    .is_some_and(|r| !r.bounded);
+                if unbounded {
+                    let w = find_escape(&scene, &a.pose, Geometry::Polygons, &o);
+                    failures += usize::from(!w.is_witness());
+                    escape_ms.push(w.time_ms);
+                }
+            }
+        }
+        let stat = |v: &mut Vec<f64>| {
+            v.sort_by(f64::total_cmp);
+            if v.is_empty() {
+                return "-".to_string();
+            }
+            format!(
+                "n={} median {:.2} ms, max {:.2} ms",
+                v.len(),
+                v[v.len() / 2],
+                v[v.len() - 1]
+            )
+        };
+        println!(
+            "{spec}: same-region pairs {}; escapes {}; failures {failures}",
+            stat(&mut pair_ms),
+            stat(&mut escape_ms)
+        );
+    }
+}

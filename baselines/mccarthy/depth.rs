@@ -115,7 +115,7 @@ fn union_depth(c: [f64; 2], discs: &[(f64, f64, f64)], window: f64, tol: f64) ->
         })
     };
     let mut best = window;
-    let mut consider = |q: [f64; 2], skip: [usize; 2], best: &mut f64| {
+    let consider = |q: [f64; 2], skip: [usize; 2], best: &mut f64| {
         let d = ((q[0] - c[0]).powi(2) + (q[1] - c[1]).powi(2)).sqrt();
         if d < *best && !covered(q, skip) {
             *best = d;

@@ -63,8 +63,11 @@ const T23: f64 = 25.0;
 const T_OUT: f64 = 32.0;
 /// Height of the passages' centre line.
 const Y_PASS: f64 = 0.5 * ROOM;
-/// Door posts: explicit discs of radius `POST_FRAC x` the wall's thickness at the ends of a
-/// passage, so that the passage's width is exact in the ball model whatever the cover does.
+/// The exit's door posts: explicit discs of radius `min(POST_FRAC x T_OUT, R)` on the
+/// outer wall's mid-line, ending the two wall pieces, whose facing sides are exactly `g34`
+/// apart. They keep the exit's width exact in the ball model whatever the cover does at the
+/// pieces' end faces (see [`ORIGIN`]); their radius follows `R` so that the ball model keeps
+/// (nearly) equal radii, which the slice method's unweighted Delaunay needs to stay tight.
 const POST_FRAC: f64 = 0.45;
 /// Where the layout's origin (the lower-left corner of room 1) is placed. Chosen so that the
 /// cover's boundary samples on the walls' long faces are not lost to floating-point rounding
@@ -142,14 +145,7 @@ impl Family for Paper {
             gaps[k] = g;
         }
         let [g12, g23, g34] = gaps;
-        let (ox, oy) = match std::env::var("PAPER_TUNE") {
-            Ok(v) => {
-                let f: Vec<f64> = v.split(',').map(|x| x.parse().unwrap()).collect();
-                (f[0], f[1])
-            }
-            Err(_) => ORIGIN,
-        };
-        let post_cap = std::env::var("PAPER_POST").map(|v| v.parse().unwrap()).unwrap_or(1e9);
+        let (ox, oy) = ORIGIN;
         let x1 = ROOM; // W12 starts
         let x2 = x1 + T12 + ROOM; // W23 starts
         let x3 = x2 + T23 + ROOM; // right outer wall starts
@@ -167,7 +163,7 @@ impl Family for Paper {
         // ending at the centres of two posts (discs of radius 0.45 thick on the wall's
         // mid-line) whose facing sides are exactly g apart.
         let mut wall = |x0: f64, thick: f64, lo: f64, hi: f64, g: f64, post: bool| {
-            let rp = if post { (POST_FRAC * thick).min(post_cap).min(big_r) } else { 0.0 };
+            let rp = if post { (POST_FRAC * thick).min(big_r) } else { 0.0 };
             let (yl, yh) = (Y_PASS - 0.5 * g - rp, Y_PASS + 0.5 * g + rp);
             polygons.push(Polygon::rect(x0, lo, x0 + thick, yl));
             polygons.push(Polygon::rect(x0, yh, x0 + thick, hi));
