@@ -16,12 +16,21 @@ fn ring(n: usize, ring: f64) -> Scene {
 
 #[test]
 fn scratch() {
-    let scene = ring(14, 6.0);
-    for n in ["20000", "50000", "100000"] {
+    let scene = ring(60, 6.0);
+    for n in ["50000"] {
     let mut g = BTreeMap::new();
     g.insert("samples".to_string(), n.to_string());
     let sol = McCarthyPrepared::new(&scene, &g).unwrap().build_solution(4).unwrap();
     let locs: Vec<_> = [0.0, 0.01, 1.0, 3.0, TAU - 0.01].iter().map(|&t| sol.locate(&Pose::new(0.0, 0.0, t))).collect();
+    for th in [0.0, 1.5707, 0.7] {
+        let mut line = String::new();
+        for i in 0..=40 {
+            let x = i as f64 * 0.25;
+            let l = sol.locate(&Pose::new(x, 0.0, th));
+            line += &match l { Location::Collision => "C ".to_string(), Location::Component(c) => format!("{c} ") };
+        }
+        println!("theta {th}: {line}");
+    }
     let out = sol.locate(&Pose::new(8.0, 0.0, 0.0));
     println!("{n}: {locs:?} out {out:?} {:?} {}", locs.iter().map(|l| match l { Location::Component(c) => sol.component(*c).bounded, _ => false }).collect::<Vec<_>>(), sol.stats());
     }

@@ -449,6 +449,7 @@ impl Complex {
                         })
                         .collect(),
                 );
+                let dbg = std::env::var("MC_DEBUG").unwrap_or_default();
                 let pairs: Vec<(u32, u32)> = bottom
                     .par_iter()
                     .flat_map_iter(|(nb, sb)| {
@@ -459,7 +460,10 @@ impl Complex {
                     })
                     .collect();
                 stats.seam_pairs = pairs.len();
+                eprintln!("seam pairs with inf: {}", pairs.iter().filter(|p| p.0 == inf || p.1 == inf).count());
                 for (a, b) in pairs {
+                    if dbg.contains("noinf") && (a == inf || b == inf) { continue; }
+                    if dbg.contains("noseam") { continue; }
                     uf.union(a, b);
                 }
                 // A free copy and its original are the same configuration.

@@ -22,12 +22,16 @@
 //!
 //! Regions 1, 2, 3 are the rooms (bounded), region 4 the outside (unbounded). The three
 //! passages are gaps of width `g12`, `g23`, `g34` (defaults 6.15, 3, 3) centred at `y = 25`.
+//! The exit `g34` lies between two door posts (explicit discs of radius `min(14.4, R)` centred
+//! on the outer wall's mid-line, where the two wall pieces end). The whole layout is shifted
+//! by [`ORIGIN`] (a workaround for a rounding problem of the cover, see there).
 //!
 //! **Designed truth (polygons): four mutually disconnected regions.** Every gap is at most
 //! `0.9 t` (checked), and every wall is at least `15 >= t` thick. The bar contains a disc of
 //! diameter `t` (its inscribed disc); to leave a room that disc's centre must cross the
 //! mid-line of a wall, where the disc lies inside the wall's band and would have to fit in a
-//! gap narrower than its diameter. So no passage lets the real object through.
+//! gap narrower than its diameter (at the exit the mid-line is solid up to the posts, whose
+//! facing sides are `g34` apart). So no passage lets the real object through.
 //!
 //! **Why the slice method (paper mode) reproduces Table I.** A wall thinner than `2R` has
 //! an empty cover (the cover is the polygon's opening by discs of radius `R`):

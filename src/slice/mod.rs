@@ -365,8 +365,8 @@ impl SlicePrepared {
                 parent[ra] = rb;
             }
         };
-        for k in 0..slices.len() {
-            union(offsets[k], inf);
+        for &o in &offsets {
+            union(o, inf);
         }
         for (a, b) in joins.into_iter().flatten() {
             union(a, b);
@@ -374,13 +374,13 @@ impl SlicePrepared {
         let mut compact = vec![usize::MAX; total + 1];
         let mut n_components = 0;
         let mut global = vec![0; total + 1];
-        for v in 0..=total {
+        for (v, g) in global.iter_mut().enumerate() {
             let r = find(&mut parent, v);
             if compact[r] == usize::MAX {
                 compact[r] = n_components;
                 n_components += 1;
             }
-            global[v] = compact[r];
+            *g = compact[r];
         }
         let infinity = global[inf];
         let graph_ms = t1.elapsed().as_secs_f64() * 1e3;
