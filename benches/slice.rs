@@ -36,7 +36,9 @@ fn fallback_scene() -> Scene {
     wall(60.0, 0.0, 60.0, 60.0, Some((26.0, 34.0)));
     wall(120.0, 0.0, 120.0, 60.0, Some((26.0, 34.0)));
     wall(180.0, 0.0, 180.0, 60.0, Some((26.0, 34.0)));
-    let bar: Vec<Disc> = (0..5).map(|k| Disc::new(7.5 * k as f64, 0.0, 5.0)).collect();
+    let bar: Vec<Disc> = (0..5)
+        .map(|k| Disc::new(7.5 * k as f64, 0.0, 5.0))
+        .collect();
     let obstacles = Obstacles::new(vec![], discs, r_obs);
     let bounds = obstacles.bounds().grown(40.0);
     Scene {

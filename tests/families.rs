@@ -14,7 +14,11 @@ use std::f64::consts::{PI, TAU};
 fn seg_dist(p: &P2, a: &P2, b: &P2) -> f64 {
     let ab = b - a;
     let l2 = ab.norm_squared();
-    let t = if l2 == 0.0 { 0.0 } else { ((p - a).dot(&ab) / l2).clamp(0.0, 1.0) };
+    let t = if l2 == 0.0 {
+        0.0
+    } else {
+        ((p - a).dot(&ab) / l2).clamp(0.0, 1.0)
+    };
     (p - (a + ab * t)).norm()
 }
 
@@ -22,9 +26,14 @@ fn cross(o: &P2, a: &P2, b: &P2) -> f64 {
     (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x)
 }
 
+/// Closed segments ab and cd meet (collinear pairs by overlap of their extents).
 fn proper_cross(a: &P2, b: &P2, c: &P2, d: &P2) -> bool {
     let (d1, d2) = (cross(a, b, c), cross(a, b, d));
     let (d3, d4) = (cross(c, d, a), cross(c, d, b));
+    if d1 == 0.0 && d2 == 0.0 {
+        let overlap = |p: f64, q: f64, r: f64, s: f64| p.min(q) <= r.max(s) && r.min(s) <= p.max(q);
+        return overlap(a.x, b.x, c.x, d.x) && overlap(a.y, b.y, c.y, d.y);
+    }
     d1 * d2 <= 0.0 && d3 * d4 <= 0.0
 }
 
@@ -80,7 +89,9 @@ fn clearance(scene: &Scene, pose: &Pose) -> f64 {
         if inside(&obj, &c) {
             return 0.0;
         }
-        let e = edges(&obj).map(|(a, b)| seg_dist(&c, &a, &b)).fold(f64::INFINITY, f64::min);
+        let e = edges(&obj)
+            .map(|(a, b)| seg_dist(&c, &a, &b))
+            .fold(f64::INFINITY, f64::min);
         best = best.min((e - d.r).max(0.0));
     }
     best
@@ -103,6 +114,14 @@ fn poly_radius(scene: &Scene) -> f64 {
 fn path_is_free(scene: &Scene, path: &[Pose]) -> bool {
     let rho = poly_radius(scene);
     let clr: Vec<f64> = path.iter().map(|p| clearance(scene, p)).collect();
+    if std::env::var("DEBUG_PATH").is_ok() {
+        let (i, m) =
+            clr.iter().enumerate().fold(
+                (0, f64::INFINITY),
+                |b, (i, &c)| if c < b.1 { (i, c) } else { b },
+            );
+        eprintln!("min clearance {m} at {:?}", path[i]);
+    }
     path.windows(2).zip(clr.windows(2)).all(|(w, c)| {
         let dth = (w[0].theta - w[1].theta).abs();
         let motion = ((w[0].x - w[1].x).powi(2) + (w[0].y - w[1].y).powi(2)).sqrt()
@@ -125,7 +144,10 @@ fn lerp_path(a: Pose, b: Pose, steps: usize) -> Vec<Pose> {
 }
 
 fn probe(scene: &Scene, name: &str) -> Pose {
-    scene.probe(name).unwrap_or_else(|| panic!("no probe {name}")).pose
+    scene
+        .probe(name)
+        .unwrap_or_else(|| panic!("no probe {name}"))
+        .pose
 }
 
 fn defaults() -> Vec<Scene> {
@@ -156,7 +178,12 @@ fn every_family_builds_with_defaults() {
     for s in defaults() {
         assert!(!s.obstacles.discs.is_empty(), "{}", s.name);
         assert!(!s.probes.is_empty(), "{}", s.name);
-        assert!(s.warnings.is_empty() || s.name.starts_with("paper"), "{}: {:?}", s.name, s.warnings);
+        assert!(
+            s.warnings.is_empty() || s.name.starts_with("paper"),
+            "{}: {:?}",
+            s.name,
+            s.warnings
+        );
     }
     for f in families() {
         for p in f.parameters() {
@@ -167,7 +194,13 @@ fn every_family_builds_with_defaults() {
 
 #[test]
 fn same_parameters_same_scene() {
-    for spec in ["paper", "ring:seed=4", "corridor", "ladder", "maze:seed=9,size=5"] {
+    for spec in [
+        "paper",
+        "ring:seed=4",
+        "corridor",
+        "ladder",
+        "maze:seed=9,size=5",
+    ] {
         let a = serde_json::to_string(&load_scene(spec).unwrap()).unwrap();
         let b = serde_json::to_string(&load_scene(spec).unwrap()).unwrap();
         assert_eq!(a, b, "{spec}");
@@ -187,7 +220,8 @@ fn parameter_errors_name_key_and_value() {
         ("paper:g34=0", "g34", "0"),
         ("ring:gap=-1", "gap", "-1"),
         ("ring:gaps=40", "gaps", "40"),
-        ("ring:gaps=12,gap=5", "gap", "5"),
+        ("ring:gap=7", "gap", "7"),
+        ("ring:gaps=12,gap=5", "gaps", "12"),
         ("ring:inner=4", "inner", "4"),
         ("ring:thickness=1", "thickness", "1"),
         ("corridor:kappa=-5", "kappa", "-5"),
@@ -215,14 +249,32 @@ fn probes_are_free_and_inside_the_bounds() {
         let ball = BallModel::new(s);
         let ob = s.obstacles.bounds();
         assert!(
-            s.bounds.xmin <= ob.xmin && s.bounds.ymin <= ob.ymin && s.bounds.xmax >= ob.xmax && s.bounds.ymax >= ob.ymax,
+            s.bounds.xmin <= ob.xmin
+                && s.bounds.ymin <= ob.ymin
+                && s.bounds.xmax >= ob.xmax
+                && s.bounds.ymax >= ob.ymax,
             "{}: bounds do not contain the obstacles",
             s.name
         );
         for p in &s.probes {
-            assert!(s.bounds.contains(p.pose.x, p.pose.y), "{} {}", s.name, p.name);
-            assert!(ball.signed_distance(&p.pose) > 0.0, "{} {}: ball model", s.name, p.name);
-            assert!(clearance(s, &p.pose) > 0.0, "{} {}: polygons", s.name, p.name);
+            assert!(
+                s.bounds.contains(p.pose.x, p.pose.y),
+                "{} {}",
+                s.name,
+                p.name
+            );
+            assert!(
+                ball.signed_distance(&p.pose) > 0.0,
+                "{} {}: ball model",
+                s.name,
+                p.name
+            );
+            assert!(
+                clearance(s, &p.pose) > 0.0,
+                "{} {}: polygons",
+                s.name,
+                p.name
+            );
         }
     }
 }
@@ -238,9 +290,17 @@ fn every_cover_disc_lies_strictly_inside_its_polygon() {
             let v = poly.vertices();
             for d in &s.obstacles.discs[k..k + count] {
                 let c = d.center();
-                assert!(inside(v, &c), "{}: centre {c:?} outside its polygon", s.name);
+                assert!(
+                    inside(v, &c),
+                    "{}: centre {c:?} outside its polygon",
+                    s.name
+                );
                 for (a, b) in edges(v) {
-                    assert!(seg_dist(&c, &a, &b) > d.r, "{}: disc {d:?} reaches an edge", s.name);
+                    assert!(
+                        seg_dist(&c, &a, &b) > d.r,
+                        "{}: disc {d:?} reaches an edge",
+                        s.name
+                    );
                 }
             }
             k += count;
@@ -266,8 +326,17 @@ fn paper_disc_counts_and_truth() {
         assert_eq!(s.truth.component_count(), 4);
         assert_eq!(s.truth.region("region4").map(|r| r.bounded), Some(false));
         for k in 1..=3 {
-            assert_eq!(s.truth.region(&format!("region{k}")).map(|r| r.bounded), Some(true));
-            assert_eq!(s.probes.iter().filter(|p| p.region.as_deref() == Some(&format!("region{k}"))).count(), 2);
+            assert_eq!(
+                s.truth.region(&format!("region{k}")).map(|r| r.bounded),
+                Some(true)
+            );
+            assert_eq!(
+                s.probes
+                    .iter()
+                    .filter(|p| p.region.as_deref() == Some(&format!("region{k}")))
+                    .count(),
+                2
+            );
         }
         // Probes of one room are connected: a turn about the room centre.
         for k in 1..=3 {
@@ -281,9 +350,23 @@ fn paper_disc_counts_and_truth() {
     assert!(counts[0] >= 50 && counts[2] <= 3000, "{counts:?}");
     // Walls thinner than 2R lose their cover: R = 15 keeps only the outer walls.
     let s15 = load_scene("paper:R=15").unwrap();
-    assert_eq!(s15.obstacles.cover_counts.iter().filter(|&&c| c == 0).count(), 4);
+    assert_eq!(
+        s15.obstacles
+            .cover_counts
+            .iter()
+            .filter(|&&c| c == 0)
+            .count(),
+        4
+    );
     let s10 = load_scene("paper:R=10").unwrap();
-    assert_eq!(s10.obstacles.cover_counts.iter().filter(|&&c| c == 0).count(), 2);
+    assert_eq!(
+        s10.obstacles
+            .cover_counts
+            .iter()
+            .filter(|&&c| c == 0)
+            .count(),
+        2
+    );
 }
 
 /// Straight escape along some direction after a turn at the centre, certified by sampling.
@@ -304,17 +387,27 @@ fn ring_truth_on_simple_cases() {
     // Wide gaps: designed to escape, and a certified escape path exists.
     let wide = load_scene("ring:gaps=3,gap=3,seed=7").unwrap();
     assert_eq!(wide.truth.region("inside").map(|r| r.bounded), Some(false));
-    assert_eq!(wide.truth.regions_connected("inside", "outside"), Some(true));
+    assert_eq!(
+        wide.truth.regions_connected("inside", "outside"),
+        Some(true)
+    );
     assert!(ring_escape_path(&wide).is_some());
     // Narrow gaps (default): caged by design, and no straight escape is found.
     let narrow = load_scene("ring").unwrap();
     assert_eq!(narrow.truth.region("inside").map(|r| r.bounded), Some(true));
-    assert_eq!(narrow.truth.regions_connected("inside", "outside"), Some(false));
+    assert_eq!(
+        narrow.truth.regions_connected("inside", "outside"),
+        Some(false)
+    );
     assert!(ring_escape_path(&narrow).is_none());
     // The ambiguous band: no truth about the inside.
     let mid = load_scene("ring:gap=2.04").unwrap();
     assert!(mid.truth.region("inside").is_none());
-    assert!(mid.probes.iter().filter(|p| p.name.starts_with("in-")).all(|p| p.region.is_none()));
+    assert!(mid
+        .probes
+        .iter()
+        .filter(|p| p.name.starts_with("in-"))
+        .all(|p| p.region.is_none()));
     // Closed ring.
     let closed = load_scene("ring:gaps=0").unwrap();
     assert_eq!(closed.truth.region("inside").map(|r| r.bounded), Some(true));
@@ -367,7 +460,11 @@ fn ladder_truth_follows_the_bound() {
         let th = 1e-6 + (PI / 2.0 - 2e-6) * k as f64 / 2000.0;
         let (la, lb) = ((a_w - 2.0 * hh) / th.sin(), (b_w - 2.0 * hh) / th.cos());
         let sc = 0.0f64.clamp(-la + 0.5 * len, lb - 0.5 * len);
-        path.push(Pose::new(corner.x + sc * th.cos(), corner.y + sc * th.sin(), th));
+        path.push(Pose::new(
+            corner.x + sc * th.cos(),
+            corner.y + sc * th.sin(),
+            th,
+        ));
     }
     let first = path[0];
     let last = *path.last().unwrap();
@@ -379,10 +476,18 @@ fn ladder_truth_follows_the_bound() {
 
 #[test]
 fn maze_truth_from_the_graph() {
-    for spec in ["maze", "maze:size=6,seed=11,narrow=0.5", "maze:size=2,exits=0"] {
+    for spec in [
+        "maze",
+        "maze:size=6,seed=11,narrow=0.5",
+        "maze:size=2,exits=0",
+    ] {
         let s = load_scene(spec).unwrap();
         for r in &s.truth.regions {
-            let n = s.probes.iter().filter(|p| p.region.as_deref() == Some(r.name.as_str())).count();
+            let n = s
+                .probes
+                .iter()
+                .filter(|p| p.region.as_deref() == Some(r.name.as_str()))
+                .count();
             assert_eq!(n, 2, "{spec}: region {}", r.name);
         }
         // Listed regions are distinct components: only the unbounded ones share a class.
@@ -391,8 +496,11 @@ fn maze_truth_from_the_graph() {
         assert_eq!(s.truth.component_count(), expected, "{spec}");
     }
     let closed = load_scene("maze:size=2,exits=0").unwrap();
-    assert_eq!(closed.truth.regions.iter().filter(|r| !r.bounded).count(), 1); // the outside
-    // Disc counts scale with size.
+    assert_eq!(
+        closed.truth.regions.iter().filter(|r| !r.bounded).count(),
+        1
+    ); // the outside
+       // Disc counts scale with size.
     let small = load_scene("maze:size=1").unwrap().obstacles.discs.len();
     let big = load_scene("maze:size=8").unwrap().obstacles.discs.len();
     assert!(small >= 100 && big > 30 * small / 2, "{small} {big}");
@@ -402,8 +510,18 @@ fn maze_truth_from_the_graph() {
 fn maze_rooms_of_one_region_are_joined_by_a_certified_path() {
     // size=1: one room; with exits=1 its two probes and the exit lead outside.
     let s = load_scene("maze:size=1,exits=0").unwrap();
-    let r = s.truth.regions.iter().find(|r| r.name != "outside").unwrap();
-    let ps: Vec<Pose> = s.probes.iter().filter(|p| p.region.as_deref() == Some(r.name.as_str())).map(|p| p.pose).collect();
+    let r = s
+        .truth
+        .regions
+        .iter()
+        .find(|r| r.name != "outside")
+        .unwrap();
+    let ps: Vec<Pose> = s
+        .probes
+        .iter()
+        .filter(|p| p.region.as_deref() == Some(r.name.as_str()))
+        .map(|p| p.pose)
+        .collect();
     assert!(path_is_free(&s, &lerp_path(ps[0], ps[1], 2000)));
 }
 
@@ -424,7 +542,12 @@ fn scene_files_load() {
         assert!(!s.probes.is_empty());
         let ball = BallModel::new(&s);
         for p in &s.probes {
-            assert!(ball.signed_distance(&p.pose) > 0.0, "{}: {}", path.display(), p.name);
+            assert!(
+                ball.signed_distance(&p.pose) > 0.0,
+                "{}: {}",
+                path.display(),
+                p.name
+            );
         }
         n += 1;
     }
@@ -442,11 +565,23 @@ fn scene_files_load() {
 fn toml_round_trip_keeps_disc_counts_and_probes() {
     let mut scenes = defaults();
     scenes.push(load_scene("paper:R=15").unwrap());
-    scenes.push(load_scene(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/c-cage.toml")).unwrap());
+    scenes.push(
+        load_scene(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/scenarios/c-cage.toml"
+        ))
+        .unwrap(),
+    );
     for s in scenes {
         let text = toml::to_string(&s.to_scene_file()).unwrap();
-        let back = parse_scene_toml(&text, "roundtrip.toml").unwrap_or_else(|e| panic!("{}: {e}", s.name));
-        assert_eq!(back.obstacles.discs.len(), s.obstacles.discs.len(), "{}", s.name);
+        let back =
+            parse_scene_toml(&text, "roundtrip.toml").unwrap_or_else(|e| panic!("{}: {e}", s.name));
+        assert_eq!(
+            back.obstacles.discs.len(),
+            s.obstacles.discs.len(),
+            "{}",
+            s.name
+        );
         assert_eq!(back.object.discs.len(), s.object.discs.len(), "{}", s.name);
         assert_eq!(back.probes, s.probes, "{}", s.name);
         assert_eq!(back.truth, s.truth, "{}", s.name);

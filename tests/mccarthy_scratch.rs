@@ -17,7 +17,7 @@ fn ring(n: usize, ring: f64) -> Scene {
 #[test]
 fn scratch() {
     let scene = ring(60, 6.0);
-    for n in ["50000"] {
+    for n in ["20000", "50000", "100000"] {
     let mut g = BTreeMap::new();
     g.insert("samples".to_string(), n.to_string());
     let sol = McCarthyPrepared::new(&scene, &g).unwrap().build_solution(4).unwrap();
@@ -27,7 +27,8 @@ fn scratch() {
         for i in 0..=40 {
             let x = i as f64 * 0.25;
             let l = sol.locate(&Pose::new(x, 0.0, th));
-            line += &match l { Location::Collision => "C ".to_string(), Location::Component(c) => format!("{c} ") };
+            let lc = sol.complex().locate(&sol.lift(&Pose::new(x, 0.0, th)));
+            line += &match (l, lc) { (Location::Collision, cagebench::baselines::mccarthy::complex::LiftedLocation::Covered) => "X ".to_string(), (Location::Collision, cagebench::baselines::mccarthy::complex::LiftedLocation::Component(c)) => format!("c{c} "), (Location::Component(c), _) => format!("{c} ") };
         }
         println!("theta {th}: {line}");
     }

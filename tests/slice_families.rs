@@ -16,7 +16,15 @@ fn never_contradicts_designed_truth() {
         for mode in ["tight", "paper"] {
             let mut given = BTreeMap::new();
             given.insert("mode".to_string(), mode.to_string());
-            let run = match solve(&scene, &SliceMethod, &given, &SolveOptions { threads: 2, volumes: false }) {
+            let run = match solve(
+                &scene,
+                &SliceMethod,
+                &given,
+                &SolveOptions {
+                    threads: 2,
+                    volumes: false,
+                },
+            ) {
                 Ok(r) => r,
                 Err(e) => {
                     // Refusals (e.g. a core that vanishes) are allowed, never wrong answers.
@@ -82,5 +90,9 @@ fn paper_scene_passes_the_checker() {
         2000,
         3,
     ));
-    assert!(problems.is_empty(), "{:#?}", &problems[..problems.len().min(5)]);
+    assert!(
+        problems.is_empty(),
+        "{:#?}",
+        &problems[..problems.len().min(5)]
+    );
 }

@@ -10,7 +10,12 @@ use cagebench::slice::{build_slice_solution, check, SliceSolution};
 use std::collections::BTreeMap;
 use std::f64::consts::TAU;
 
-fn scene(name: &str, obstacles: Vec<Disc>, object: Vec<Disc>, probes: Vec<(f64, f64, f64)>) -> Scene {
+fn scene(
+    name: &str,
+    obstacles: Vec<Disc>,
+    object: Vec<Disc>,
+    probes: Vec<(f64, f64, f64)>,
+) -> Scene {
     let r_obs = obstacles.iter().map(|d| d.r).fold(1.0, f64::max);
     let r_obj = object.iter().map(|d| d.r).fold(1.0, f64::max);
     let obstacles = Obstacles::new(vec![], obstacles, r_obs);
@@ -43,11 +48,15 @@ fn scene(name: &str, obstacles: Vec<Disc>, object: Vec<Disc>, probes: Vec<(f64, 
 }
 
 fn params(kv: &[(&str, &str)]) -> BTreeMap<String, String> {
-    kv.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect()
+    kv.iter()
+        .map(|(k, v)| (k.to_string(), v.to_string()))
+        .collect()
 }
 
 fn bar(n: usize, r: f64, spacing: f64) -> Vec<Disc> {
-    (0..n).map(|k| Disc::new(spacing * k as f64, 0.0, r)).collect()
+    (0..n)
+        .map(|k| Disc::new(spacing * k as f64, 0.0, r))
+        .collect()
 }
 
 /// Every certificate of the solution re-checked independently; panics listing the problems.
@@ -55,7 +64,11 @@ fn check_all(sol: &SliceSolution, s: &Scene) {
     let mut problems = Vec::new();
     for k in 0..sol.slice_count() {
         let cells = sol.slice_cells(k).expect("slice rebuilds");
-        problems.extend(check::check_cells(&cells, 24).into_iter().map(|p| format!("slice {k}: {p}")));
+        problems.extend(
+            check::check_cells(&cells, 24)
+                .into_iter()
+                .map(|p| format!("slice {k}: {p}")),
+        );
     }
     problems.extend(check::check_graph(sol));
     let b = s.bounds.to_array();
@@ -67,7 +80,12 @@ fn check_all(sol: &SliceSolution, s: &Scene) {
         3000,
         11,
     ));
-    assert!(problems.is_empty(), "{} problems, first: {:#?}", problems.len(), &problems[..problems.len().min(5)]);
+    assert!(
+        problems.is_empty(),
+        "{} problems, first: {:#?}",
+        problems.len(),
+        &problems[..problems.len().min(5)]
+    );
 }
 
 /// A ring of overlapping obstacle discs (radius `r_ring`, centres on a circle of radius
@@ -112,8 +130,15 @@ fn one_obstacle_disc_one_disc_object() {
 
 #[test]
 fn collinear_centres() {
-    let obstacles: Vec<Disc> = (0..6).map(|k| Disc::new(3.0 * k as f64, 0.0, 1.0)).collect();
-    let s = scene("collinear", obstacles, vec![Disc::new(0.0, 0.0, 1.0)], vec![]);
+    let obstacles: Vec<Disc> = (0..6)
+        .map(|k| Disc::new(3.0 * k as f64, 0.0, 1.0))
+        .collect();
+    let s = scene(
+        "collinear",
+        obstacles,
+        vec![Disc::new(0.0, 0.0, 1.0)],
+        vec![],
+    );
     let sol = build_slice_solution(&s, &BTreeMap::new(), 2).unwrap();
     assert_eq!(sol.component_count(), 1, "only infinity");
     assert_eq!(sol.locate(&Pose::new(6.0, 0.0, 0.0)), Location::Collision);
@@ -128,7 +153,12 @@ fn no_obstacles_and_two_centres() {
     let sol = build_slice_solution(&s, &BTreeMap::new(), 1).unwrap();
     let l = sol.locate(&Pose::new(0.0, 0.0, 0.0));
     assert_eq!(cage_verdict(&sol, l), CageVerdict::MayEscape);
-    let s = scene("one", vec![Disc::new(0.0, 0.0, 1.0)], bar(2, 1.0, 2.0), vec![]);
+    let s = scene(
+        "one",
+        vec![Disc::new(0.0, 0.0, 1.0)],
+        bar(2, 1.0, 2.0),
+        vec![],
+    );
     let sol = build_slice_solution(&s, &params(&[("mode", "paper")]), 1).unwrap();
     assert_eq!(sol.locate(&Pose::new(1.0, 0.0, 0.0)), Location::Collision);
     check_all(&sol, &s);
@@ -146,7 +176,11 @@ fn duplicate_centres_keep_the_largest_disc() {
     let sb = build_slice_solution(&b, &BTreeMap::new(), 1).unwrap();
     assert_eq!(sa.component_count(), sb.component_count());
     for k in 0..sa.slice_count() {
-        assert_eq!(sa.slice_discs(k).len(), sb.slice_discs(k).len(), "slice {k}");
+        assert_eq!(
+            sa.slice_discs(k).len(),
+            sb.slice_discs(k).len(),
+            "slice {k}"
+        );
     }
     let inside = Pose::new(0.0, 0.0, 0.4);
     assert_eq!(cage_verdict(&sb, sb.locate(&inside)), CageVerdict::Caged);
@@ -159,12 +193,21 @@ fn ring_cage_narrow_gaps_are_caged_wide_gaps_may_escape() {
     for mode in ["tight", "paper"] {
         for threads in [1, 2] {
             // The bar is 2 thick; its core is 2 (1 - 0.3) = 1.4 thick: gaps of 0.9 hold it.
-            let narrow = scene("ring-narrow", ring(12.0, 1.5, 4, 0.9), object.clone(), vec![]);
+            let narrow = scene(
+                "ring-narrow",
+                ring(12.0, 1.5, 4, 0.9),
+                object.clone(),
+                vec![],
+            );
             let p = params(&[("mode", mode)]);
             let sol = build_slice_solution(&narrow, &p, threads).unwrap();
             for (x, y, t) in [(0.0, 0.0, 0.0), (1.0, -2.0, 1.3), (-3.0, 1.0, 4.0)] {
                 let l = sol.locate(&Pose::new(x, y, t));
-                assert_eq!(cage_verdict(&sol, l), CageVerdict::Caged, "{mode}: ({x},{y},{t})");
+                assert_eq!(
+                    cage_verdict(&sol, l),
+                    CageVerdict::Caged,
+                    "{mode}: ({x},{y},{t})"
+                );
             }
             let out = sol.locate(&Pose::new(30.0, 0.0, 0.0));
             assert_eq!(cage_verdict(&sol, out), CageVerdict::MayEscape);
@@ -182,7 +225,10 @@ fn ring_cage_narrow_gaps_are_caged_wide_gaps_may_escape() {
             // The object turns freely about G inside the disc of radius ~10.5 - 5 around the
             // origin, so the free volume exceeds 2 pi * pi * 4^2 and is below 2 pi * pi * 12^2.
             assert!(v.lower > TAU * std::f64::consts::PI * 16.0, "{v:?}");
-            assert!(v.lower <= v.upper && v.upper < TAU * std::f64::consts::PI * 144.0, "{v:?}");
+            assert!(
+                v.lower <= v.upper && v.upper < TAU * std::f64::consts::PI * 144.0,
+                "{v:?}"
+            );
 
             let wide = scene("ring-wide", ring(12.0, 1.5, 4, 4.0), object.clone(), vec![]);
             let sol = build_slice_solution(&wide, &p, threads).unwrap();
@@ -198,7 +244,9 @@ fn volume_gap_shrinks_with_finer_slices() {
     let s = scene("ring", ring(12.0, 1.5, 4, 0.9), bar(5, 1.0, 2.0), vec![]);
     let mut gaps = Vec::new();
     for slices in ["42", "84", "168"] {
-        let sol = build_slice_solution(&s, &params(&[("slices", slices), ("volume_depth", "5")]), 2).unwrap();
+        let sol =
+            build_slice_solution(&s, &params(&[("slices", slices), ("volume_depth", "5")]), 2)
+                .unwrap();
         let Location::Component(c) = sol.locate(&Pose::new(0.0, 0.0, 0.0)) else {
             panic!("collision")
         };
@@ -214,12 +262,23 @@ fn unequal_radii_are_checked() {
     use rand::{Rng, SeedableRng};
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
     let obstacles: Vec<Disc> = (0..60)
-        .map(|_| Disc::new(rng.random_range(0.0..40.0), rng.random_range(0.0..40.0), rng.random_range(0.5..3.0)))
+        .map(|_| {
+            Disc::new(
+                rng.random_range(0.0..40.0),
+                rng.random_range(0.0..40.0),
+                rng.random_range(0.5..3.0),
+            )
+        })
         .collect();
-    let object = vec![Disc::new(0.0, 0.0, 1.0), Disc::new(2.0, 0.0, 0.7), Disc::new(-1.0, 1.5, 1.3)];
+    let object = vec![
+        Disc::new(0.0, 0.0, 1.0),
+        Disc::new(2.0, 0.0, 0.7),
+        Disc::new(-1.0, 1.5, 1.3),
+    ];
     let s = scene("random", obstacles, object, vec![]);
     for mode in ["tight", "paper"] {
-        let sol = build_slice_solution(&s, &params(&[("mode", mode), ("eps_frac", "0.5")]), 2).unwrap();
+        let sol =
+            build_slice_solution(&s, &params(&[("mode", mode), ("eps_frac", "0.5")]), 2).unwrap();
         check_all(&sol, &s);
     }
 }
@@ -244,11 +303,19 @@ fn pruning_keeps_verdicts() {
     let pa: usize = (0..a.slice_count()).map(|k| a.slice_discs(k).len()).sum();
     let pb: usize = (0..b.slice_count()).map(|k| b.slice_discs(k).len()).sum();
     assert!(pa < pb, "pruning dropped nothing: {pa} vs {pb}");
-    for (x, y, t) in [(30.0, 30.0, 0.0), (20.0, 40.0, 2.0), (80.0, 30.0, 1.0), (-10.0, 0.0, 0.0)] {
+    for (x, y, t) in [
+        (30.0, 30.0, 0.0),
+        (20.0, 40.0, 2.0),
+        (80.0, 30.0, 1.0),
+        (-10.0, 0.0, 0.0),
+    ] {
         let (la, lb) = (a.locate(&Pose::new(x, y, t)), b.locate(&Pose::new(x, y, t)));
         assert_eq!(cage_verdict(&a, la), cage_verdict(&b, lb), "({x},{y},{t})");
     }
-    assert_eq!(cage_verdict(&a, a.locate(&Pose::new(30.0, 30.0, 0.0))), CageVerdict::Caged);
+    assert_eq!(
+        cage_verdict(&a, a.locate(&Pose::new(30.0, 30.0, 0.0))),
+        CageVerdict::Caged
+    );
     check_all(&a, &s);
 }
 
@@ -260,16 +327,28 @@ fn refusals_name_key_and_value() {
         .unwrap()
         .to_string();
     assert!(e.contains("core vanishes"), "{e}");
-    let e = build_slice_solution(&s, &params(&[("slices", "2")]), 1).err().unwrap().to_string();
+    let e = build_slice_solution(&s, &params(&[("slices", "2")]), 1)
+        .err()
+        .unwrap()
+        .to_string();
     assert!(e.contains("core vanishes"), "{e}");
     let e = build_slice_solution(&s, &params(&[("slices", "500"), ("max_slices", "100")]), 1)
         .err()
         .unwrap()
         .to_string();
-    assert!(e.contains("slices") && e.contains("500") && e.contains("100"), "{e}");
-    let e = build_slice_solution(&s, &params(&[("bogus", "1")]), 1).err().unwrap().to_string();
+    assert!(
+        e.contains("slices") && e.contains("500") && e.contains("100"),
+        "{e}"
+    );
+    let e = build_slice_solution(&s, &params(&[("bogus", "1")]), 1)
+        .err()
+        .unwrap()
+        .to_string();
     assert!(e.contains("bogus"), "{e}");
-    let e = build_slice_solution(&s, &params(&[("mode", "fast")]), 1).err().unwrap().to_string();
+    let e = build_slice_solution(&s, &params(&[("mode", "fast")]), 1)
+        .err()
+        .unwrap()
+        .to_string();
     assert!(e.contains("mode") && e.contains("fast"), "{e}");
 }
 
@@ -282,7 +361,10 @@ fn slice_view_matches_locate() {
     // The centroid of every free triangle not inside a disc locates to its component.
     let mut checked = 0;
     for t in &v.free_triangles {
-        let c = [(t.p[0][0] + t.p[1][0] + t.p[2][0]) / 3.0, (t.p[0][1] + t.p[1][1] + t.p[2][1]) / 3.0];
+        let c = [
+            (t.p[0][0] + t.p[1][0] + t.p[2][0]) / 3.0,
+            (t.p[0][1] + t.p[1][1] + t.p[2][1]) / 3.0,
+        ];
         if let Location::Component(id) = sol.locate(&Pose::new(c[0], c[1], 0.7)) {
             assert_eq!(id, t.component);
             checked += 1;

@@ -19,9 +19,11 @@
 //! holding `q` and `q + period` have overlapping cross-sections of the two seam planes, and
 //! every such pair is joined (an R-tree over the cross-sections of one plane, a separating
 //! axis test with a tolerance towards "overlap"; an infinite tetrahedron counts as infinity).
-//! So the query's component reaches infinity whenever the path exists. Faces beyond the seam
-//! planes (in the copy layers only) are not joined to infinity: the reduced path never needs
-//! them, and that is what lets an object spinning in place be found caged.
+//! So the query's component reaches infinity whenever the path exists. Faces that do not meet
+//! the slab (in the copy layers only) are never crossed by the reduced path, so they join
+//! nothing, neither their two tetrahedra nor infinity: that is what lets an object spinning in
+//! place be found caged (the copy layers, and the flat tetrahedra under the box's top and bottom
+//! corners, would otherwise connect everything).
 //!
 //! [`Seam::Open`] instead treats the seam planes as exits (sound, loses such cages): an
 //! ablation that shows the periodic matching matters.
@@ -150,6 +152,7 @@ pub struct ComponentSummary {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct ComplexStats {
     pub finite_tets: usize,
+    /// Uncovered finite tetrahedra that meet the main slab.
     pub free_tets: usize,
     pub covered_tets: usize,
     pub blocked_faces: usize,
@@ -343,12 +346,16 @@ impl Complex {
                 rs.iter().all(|&r| r > 0.0) && simplex_covered(&dt.corners(t), &rs)
             })
             .collect();
-        let free = |t: u32| is_finite[t as usize] && !covered[t as usize];
         let in_slab = |zs: &[f64]| {
             let lo = zs.iter().copied().fold(f64::INFINITY, f64::min);
             let hi = zs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
             lo <= bx.period + tol && hi >= -tol
         };
+        // Tetrahedra that meet the main slab; the others (copy layers only) are left out.
+        let meets_slab: Vec<bool> = (0..slots as u32)
+            .map(|t| dt.is_alive(t) && in_slab(&dt.corners(t).map(|p| p[2])))
+            .collect();
+        let free = |t: u32| is_finite[t as usize] && !covered[t as usize] && meets_slab[t as usize];
         // Per free tetrahedron and face: 1 = join the neighbour, 2 = join infinity.
         let face_links: Vec<[u8; 4]> = (0..slots as u32)
             .into_par_iter()
@@ -373,6 +380,11 @@ impl Complex {
                     if !free(n) || n < t {
                         continue;
                     }
+                    // Reduced paths stay in the main slab: faces beyond it are never crossed.
+                    let zs: Vec<f64> = face.iter().map(|&u| dt.point(u)[2]).collect();
+                    if opts.seam == Seam::Periodic && !in_slab(&zs) {
+                        continue;
+                    }
                     let rs: Vec<f64> = face.iter().map(|&u| radius(u)).collect();
                     let pts: Vec<[f64; 3]> = face.iter().map(|&u| *dt.point(u)).collect();
                     let blocked = rs.iter().all(|&r| r > 0.0) && simplex_covered(&pts, &rs);
@@ -389,7 +401,7 @@ impl Complex {
                 stats.finite_tets += 1;
                 if covered[t as usize] {
                     stats.covered_tets += 1;
-                } else {
+                } else if free(t) {
                     stats.free_tets += 1;
                 }
             }
@@ -405,7 +417,7 @@ impl Complex {
         }
         // The seam.
         let node = |t: u32| -> Option<u32> {
-            if !dt.is_alive(t) {
+            if !meets_slab[t as usize] {
                 None
             } else if !is_finite[t as usize] {
                 Some(inf)
@@ -449,7 +461,6 @@ impl Complex {
                         })
                         .collect(),
                 );
-                let dbg = std::env::var("MC_DEBUG").unwrap_or_default();
                 let pairs: Vec<(u32, u32)> = bottom
                     .par_iter()
                     .flat_map_iter(|(nb, sb)| {
@@ -460,13 +471,11 @@ impl Complex {
                     })
                     .collect();
                 stats.seam_pairs = pairs.len();
-                eprintln!("seam pairs with inf: {}", pairs.iter().filter(|p| p.0 == inf || p.1 == inf).count());
                 for (a, b) in pairs {
-                    if dbg.contains("noinf") && (a == inf || b == inf) { continue; }
-                    if dbg.contains("noseam") { continue; }
                     uf.union(a, b);
                 }
-                // A free copy and its original are the same configuration.
+                // A free copy and its original are the same configuration (tetrahedra around
+                // them that meet the slab; sound, not needed for soundness).
                 let mut vertex_tet = vec![u32::MAX; lp.points.len()];
                 for t in 0..slots as u32 {
                     if free(t) {

@@ -52,7 +52,11 @@ impl Family for Corridor {
                 "passage width minus the bar's thickness (negative: blocked by |kappa|); in \
                  (-0.9 t, 6 r - t]",
             ),
-            p("length", "10", "length of the passage (at least the bar's thickness)"),
+            p(
+                "length",
+                "10",
+                "length of the passage (at least the bar's thickness)",
+            ),
             p("r", "1", "object disc radius"),
             p("R", "0.5", "obstacle cover disc radius"),
         ]
@@ -72,13 +76,18 @@ impl Family for Corridor {
         if t + kappa > 0.5 * room {
             return Err(params.reject(
                 "kappa",
-                format!("must be at most 6 r - t = {} (half the room height)", 0.5 * room - t),
+                format!(
+                    "must be at most 6 r - t = {} (half the room height)",
+                    0.5 * room - t
+                ),
             ));
         }
         if length < t {
             return Err(params.reject(
                 "length",
-                format!("must be at least the bar's thickness {t} (the blocking argument needs it)"),
+                format!(
+                    "must be at least the bar's thickness {t} (the blocking argument needs it)"
+                ),
             ));
         }
         if length > 1000.0 * r {

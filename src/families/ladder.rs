@@ -62,7 +62,11 @@ impl Family for Ladder {
             doc,
         };
         vec![
-            p("a", "6", "width of the horizontal leg (at least 1.5 t, t = 2.04 r)"),
+            p(
+                "a",
+                "6",
+                "width of the horizontal leg (at least 1.5 t, t = 2.04 r)",
+            ),
             p("b", "6", "width of the vertical leg (at least 1.5 t)"),
             p(
                 "length",
@@ -140,7 +144,13 @@ impl Family for Ladder {
             probe("legA-near", -half - 0.5 * r, 0.5 * a, 0.0, la),
             probe("legB-near", 0.5 * b, a + half + 0.5 * r, FRAC_PI_2, lb),
             probe("legB-far", 0.5 * b, top - half - 0.5 * r, FRAC_PI_2, lb),
-            probe("out-a", -w - 0.5 * leg, a + w + 0.5 * leg, 0.0, Some("outside")),
+            probe(
+                "out-a",
+                -w - 0.5 * leg,
+                a + w + 0.5 * leg,
+                0.0,
+                Some("outside"),
+            ),
             probe("out-b", -0.5 * leg, -w - 3.0 * r, 0.0, Some("outside")),
         ];
         assemble(

@@ -1,6 +1,6 @@
 //! `maze`: a seeded random maze of `size x size` square rooms and doors; some doors are too
 //! narrow for the object. `size` scales the obstacle disc count from a few hundred
-//! (`size = 1`) to about 10^5 (`size = 25` with the default `R`).
+//! (`size = 1`) to about 10^5 (`size = 40` with the default `R`: 92 040 discs).
 //!
 //! Construction (all choices from `ChaCha8Rng::seed_from_u64(seed)`): a spanning tree of the
 //! room grid by randomised Kruskal gets a door on each of its edges; every other interior
@@ -9,7 +9,8 @@
 //! the middle of their wall.
 //!
 //! The object is the 5-disc bar of radius-`r` discs (thickness `t = 2.04 r`, radius
-//! `4.15 r`). Rooms are `10 r` squares, walls `w = max(2.5 r, 3 R)` thick, wide doors
+//! `4.15 r`). Rooms are `10 r` squares, walls `w = max(2.5 r, 4.2 R)` thick (so that the cover's interior
+//! grid, spacing `1.73 R`, fits in every wall), wide doors
 //! `t + r`, narrow doors `t / 2`.
 //!
 //! **Designed truth (polygons), from the maze graph.** Rooms joined by a wide door are
@@ -76,7 +77,7 @@ impl Family for Maze {
 
     fn description(&self) -> &'static str {
         "a seeded random maze of size x size rooms, wide and narrow doors, optional exits; \
-         truth from the wide-door graph; size scales the disc count (size 25: about 1e5)"
+         truth from the wide-door graph; size scales the disc count (size 40: about 1e5)"
     }
 
     fn parameters(&self) -> Vec<FamilyParam> {
@@ -88,12 +89,32 @@ impl Family for Maze {
         vec![
             p("size", "4", "rooms per side (1 to 64)"),
             p("seed", "0", "seed of the maze"),
-            p("narrow", "0.3", "probability that a door is too narrow for the object"),
-            p("loops", "0.1", "probability of a door in a wall off the spanning tree"),
-            p("exits", "1", "wide doors in the outer wall (0 to 8, at most 4 size)"),
+            p(
+                "narrow",
+                "0.3",
+                "probability that a door is too narrow for the object",
+            ),
+            p(
+                "loops",
+                "0.1",
+                "probability of a door in a wall off the spanning tree",
+            ),
+            p(
+                "exits",
+                "1",
+                "wide doors in the outer wall (0 to 8, at most 4 size)",
+            ),
             p("r", "1", "object disc radius"),
-            p("R", "0.8", "obstacle cover disc radius (walls are max(2.5 r, 3 R) thick)"),
-            p("probe_regions", "12", "how many components (in room order) get probes"),
+            p(
+                "R",
+                "0.6",
+                "obstacle cover disc radius (walls are max(2.5 r, 4.2 R) thick)",
+            ),
+            p(
+                "probe_regions",
+                "12",
+                "how many components (in room order) get probes",
+            ),
         ]
     }
 
@@ -115,7 +136,10 @@ impl Family for Maze {
             }
         }
         if exits > 8 || exits > 4 * n {
-            return Err(params.reject("exits", format!("must be at most min(8, 4 size) = {}", (4 * n).min(8))));
+            return Err(params.reject(
+                "exits",
+                format!("must be at most min(8, 4 size) = {}", (4 * n).min(8)),
+            ));
         }
         if probe_regions == 0 || probe_regions > 1000 {
             return Err(params.reject("probe_regions", "must be between 1 and 1000"));
@@ -123,7 +147,7 @@ impl Family for Maze {
         let bar = Bar::by_discs(5, r, 1.5 * r);
         let t = bar.thickness();
         let room = 10.0 * r;
-        let w = (2.5 * r).max(3.0 * big_r);
+        let w = (2.5 * r).max(4.2 * big_r);
         let c = room + w;
         let (wide, narrow) = (t + r, 0.5 * t);
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
@@ -201,8 +225,14 @@ impl Family for Maze {
         let mut unbounded = vec![false; n * n];
         for &(i, j, side) in &sides {
             match side {
-                0 => hdoors.entry(0).or_default().push((centre(i) - 0.5 * wide, centre(i) + 0.5 * wide)),
-                2 => hdoors.entry(n).or_default().push((centre(i) - 0.5 * wide, centre(i) + 0.5 * wide)),
+                0 => hdoors
+                    .entry(0)
+                    .or_default()
+                    .push((centre(i) - 0.5 * wide, centre(i) + 0.5 * wide)),
+                2 => hdoors
+                    .entry(n)
+                    .or_default()
+                    .push((centre(i) - 0.5 * wide, centre(i) + 0.5 * wide)),
                 1 => {
                     vdoors.insert((n, j), wide);
                 }
@@ -270,8 +300,20 @@ impl Family for Maze {
                 probes.push(probe(format!("{name}-b"), fx + d, fy - d, a1, Some(&name)));
             }
         }
-        probes.push(probe("out-a", 0.5 * total, -w - 6.0 * r, 0.0, Some("outside")));
-        probes.push(probe("out-b", -6.0 * r, 0.5 * total, FRAC_PI_2, Some("outside")));
+        probes.push(probe(
+            "out-a",
+            0.5 * total,
+            -w - 6.0 * r,
+            0.0,
+            Some("outside"),
+        ));
+        probes.push(probe(
+            "out-b",
+            -6.0 * r,
+            0.5 * total,
+            FRAC_PI_2,
+            Some("outside"),
+        ));
         assemble(
             self.name(),
             params,

@@ -167,7 +167,11 @@ impl Family for Paper {
         // ending at the centres of two posts (discs of radius 0.45 thick on the wall's
         // mid-line) whose facing sides are exactly g apart.
         let mut wall = |x0: f64, thick: f64, lo: f64, hi: f64, g: f64, post: bool| {
-            let rp = if post { (POST_FRAC * thick).min(big_r) } else { 0.0 };
+            let rp = if post {
+                (POST_FRAC * thick).min(big_r)
+            } else {
+                0.0
+            };
             let (yl, yh) = (Y_PASS - 0.5 * g - rp, Y_PASS + 0.5 * g + rp);
             polygons.push(Polygon::rect(x0, lo, x0 + thick, yl));
             polygons.push(Polygon::rect(x0, yh, x0 + thick, hi));
@@ -193,10 +197,22 @@ impl Family for Paper {
             let reg = format!("region{}", k + 1);
             // The bar turns freely about the room centre: its radius 20.74 < ROOM / 2.
             probes.push(probe(format!("r{}a", k + 1), cx + ox, yc, 0.0, Some(&reg)));
-            probes.push(probe(format!("r{}b", k + 1), cx + ox, yc, FRAC_PI_2, Some(&reg)));
+            probes.push(probe(
+                format!("r{}b", k + 1),
+                cx + ox,
+                yc,
+                FRAC_PI_2,
+                Some(&reg),
+            ));
         }
         let top = y_hi + 20.0 + oy;
-        probes.push(probe("r4a", 0.5 * (x1 + x2) + ox, top, 0.0, Some("region4")));
+        probes.push(probe(
+            "r4a",
+            0.5 * (x1 + x2) + ox,
+            top,
+            0.0,
+            Some("region4"),
+        ));
         probes.push(probe("r4b", xr + 25.0 + ox, yc, FRAC_PI_2, Some("region4")));
         let regions = vec![
             region("region1", true),

@@ -41,7 +41,14 @@ pub struct Ring;
 
 /// A sector of the ring between two opening strips: from the strip at angle `a0` (its left
 /// face, offset `+gap/2` along the normal) to the strip at `a1` (right face, offset `-gap/2`).
-fn sector_between_strips(inner: f64, outer: f64, a0: f64, a1: f64, gap: f64, chord: f64) -> Polygon {
+fn sector_between_strips(
+    inner: f64,
+    outer: f64,
+    a0: f64,
+    a1: f64,
+    gap: f64,
+    chord: f64,
+) -> Polygon {
     let h = 0.5 * gap;
     let ang = |rad: f64, a: f64, side: f64| a + side * h.atan2((rad * rad - h * h).sqrt());
     let (o0, o1) = (ang(outer, a0, 1.0), ang(outer, a1, -1.0));
@@ -77,12 +84,24 @@ impl Family for Ring {
             doc,
         };
         vec![
-            p("gaps", "2", "number of openings (0 = closed ring), at most 32"),
+            p(
+                "gaps",
+                "2",
+                "number of openings (0 = closed ring), at most 32",
+            ),
             p("gap", "1", "width of each opening; caged iff gap < 2.04 r"),
             p("r", "1", "object disc radius"),
             p("R", "0.5", "obstacle cover disc radius"),
-            p("inner", "6", "inner radius of the ring; must exceed the bar's radius 4.15 r"),
-            p("thickness", "3", "radial thickness of the ring; at least 2.04 r"),
+            p(
+                "inner",
+                "6",
+                "inner radius of the ring; must exceed the bar's radius 4.15 r",
+            ),
+            p(
+                "thickness",
+                "3",
+                "radial thickness of the ring; at least 2.04 r",
+            ),
             p("seed", "0", "seed of the openings' angular phase"),
         ]
     }
@@ -164,7 +183,11 @@ impl Family for Ring {
         let ratio = gap / t;
         let escapes = gaps > 0 && ratio > 1.0 + AMBIGUOUS;
         let caged = gaps == 0 || ratio < 1.0 - AMBIGUOUS;
-        let inside = if caged || escapes { Some("inside") } else { None };
+        let inside = if caged || escapes {
+            Some("inside")
+        } else {
+            None
+        };
         let mut regions = vec![region("outside", false)];
         let mut connected = Vec::new();
         if caged {

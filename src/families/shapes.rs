@@ -5,7 +5,9 @@
 use super::FamilyParams;
 use crate::collision::BallModel;
 use crate::error::{Error, Result};
-use crate::geometry::{point_segment_distance, segments_intersect, Bounds, Disc, Polygon, Pose, P2};
+use crate::geometry::{
+    point_segment_distance, segments_intersect, Bounds, Disc, Polygon, Pose, P2,
+};
 use crate::scene::{
     CoverSettings, DesignedTruth, Object, Obstacles, Probe, ReferencePoint, Region, Scene,
     SceneSource,
@@ -139,7 +141,13 @@ pub(crate) struct Parts {
     pub bounds_margin: f64,
 }
 
-pub(crate) fn probe(name: impl Into<String>, x: f64, y: f64, theta: f64, region: Option<&str>) -> Probe {
+pub(crate) fn probe(
+    name: impl Into<String>,
+    x: f64,
+    y: f64,
+    theta: f64,
+    region: Option<&str>,
+) -> Probe {
     Probe {
         name: name.into(),
         pose: Pose::new(x, y, theta),
@@ -158,7 +166,12 @@ pub(crate) fn region(name: &str, bounded: bool) -> Region {
 /// inside the bounds and free for the ball model and for the polygons (with `probe_margin`
 /// of clearance to the obstacle polygons). A failure is a family bug, reported as an error
 /// naming the family spec.
-pub(crate) fn assemble(family: &str, params: &FamilyParams, parts: Parts, probe_margin: f64) -> Result<Scene> {
+pub(crate) fn assemble(
+    family: &str,
+    params: &FamilyParams,
+    parts: Parts,
+    probe_margin: f64,
+) -> Result<Scene> {
     let spec = &params.spec;
     for (i, p) in parts.polygons.iter().enumerate() {
         if let Some(problem) = p.validation_problems().first() {

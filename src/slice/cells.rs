@@ -59,8 +59,8 @@ pub fn merge_duplicates(mut discs: Vec<Disc>) -> Vec<Disc> {
     discs
 }
 
-/// Delaunay triangulation of the disc centres (spade bulk load); duplicates are merged first
-/// when spade reports that it dropped some.
+/// Delaunay triangulation of the disc centres (spade bulk load); when spade dropped duplicate
+/// positions of unequal radii, they are merged first (largest radius kept) and reloaded.
 pub(crate) fn triangulate(discs: Vec<Disc>) -> Result<(DelaunayTriangulation<SliceVertex>, usize)> {
     let load = |d: &[Disc]| {
         let verts: Vec<SliceVertex> = d
@@ -75,8 +75,12 @@ pub(crate) fn triangulate(discs: Vec<Disc>) -> Result<(DelaunayTriangulation<Sli
     };
     let n = discs.len();
     let t = load(&discs)?;
-    if t.num_vertices() == n {
-        return Ok((t, n));
+    // Spade keeps one of several bit-identical positions; that is exact when their radii are
+    // all equal, so only unequal radii need the explicit merge (keeping the largest).
+    let equal_radii = discs.windows(2).all(|w| w[0].r == w[1].r);
+    if t.num_vertices() == n || equal_radii {
+        let m = t.num_vertices();
+        return Ok((t, m));
     }
     let merged = merge_duplicates(discs);
     let m = merged.len();
@@ -112,7 +116,8 @@ pub fn triangle_covered(p: &[[f64; 2]; 3], r: &[f64; 3], tol: f64) -> bool {
         }
         let d2 = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2);
         let (a2, b2, c2) = (d2(p[0], p[1]), d2(p[1], p[2]), d2(p[2], p[0]));
-        let o = (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0]);
+        let o =
+            (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0]);
         // circumradius^2 = a^2 b^2 c^2 / (4 o^2) with o twice the signed area.
         return a2 * b2 * c2 < 4.0 * o * o * rad * rad;
     }
@@ -134,7 +139,8 @@ fn general_covered(p: &[[f64; 2]; 3], r: &[f64; 3], tol: f64) -> bool {
     // Radical axis of discs a, b: 2 x.(c_b - c_a) = |c_b|^2 - |c_a|^2 - r_b^2 + r_a^2.
     let axis = |a: usize, b: usize| {
         let n = [p[b][0] - p[a][0], p[b][1] - p[a][1]];
-        let k = (p[b][0] * p[b][0] + p[b][1] * p[b][1]) - (p[a][0] * p[a][0] + p[a][1] * p[a][1])
+        let k = (p[b][0] * p[b][0] + p[b][1] * p[b][1])
+            - (p[a][0] * p[a][0] + p[a][1] * p[a][1])
             - r[b] * r[b]
             + r[a] * r[a];
         (n, k)
@@ -175,7 +181,10 @@ fn general_covered(p: &[[f64; 2]; 3], r: &[f64; 3], tol: f64) -> bool {
     if det.abs() <= ILL * scale {
         return false;
     }
-    let x = [(k1 * n2[1] - k2 * n1[1]) / det, (n1[0] * k2 - n2[0] * k1) / det];
+    let x = [
+        (k1 * n2[1] - k2 * n1[1]) / det,
+        (n1[0] * k2 - n2[0] * k1) / det,
+    ];
     let inside = {
         let o = |a: [f64; 2], b: [f64; 2], c: [f64; 2]| {
             (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
@@ -183,7 +192,9 @@ fn general_covered(p: &[[f64; 2]; 3], r: &[f64; 3], tol: f64) -> bool {
         let area = o(p[0], p[1], p[2]);
         let s = area.signum();
         let slack = 1e-9 * area.abs();
-        s * o(p[0], p[1], x) >= -slack && s * o(p[1], p[2], x) >= -slack && s * o(p[2], p[0], x) >= -slack
+        s * o(p[0], p[1], x) >= -slack
+            && s * o(p[1], p[2], x) >= -slack
+            && s * o(p[2], p[0], x) >= -slack
     };
     if inside && !in_some(x) {
         return false;
@@ -287,7 +298,10 @@ pub(crate) fn build_cells(discs: Vec<Disc>, tol: f64) -> Result<Built> {
     let mut covered = vec![false; nf];
     for f in tri.inner_faces() {
         let edges = f.adjacent_edges();
-        if edges.iter().all(|e| blocked[e.as_undirected().fix().index()]) {
+        if edges
+            .iter()
+            .all(|e| blocked[e.as_undirected().fix().index()])
+        {
             let v = f.vertices();
             let p = [0, 1, 2].map(|i| [v[i].data().pos.x, v[i].data().pos.y]);
             let r = [0, 1, 2].map(|i| v[i].data().rad);
@@ -406,7 +420,11 @@ impl Built {
             face_row[i] = triangles.len();
             triangles.push(f.vertices().map(|v| v.fix().index()));
             covered.push(self.covered[i]);
-            triangle_comp.push(if self.covered[i] { None } else { Some(self.comp[i]) });
+            triangle_comp.push(if self.covered[i] {
+                None
+            } else {
+                Some(self.comp[i])
+            });
         }
         let edges = self
             .tri
@@ -476,9 +494,7 @@ mod tests {
                         a * p[0][0] + b * p[1][0] + c * p[2][0],
                         a * p[0][1] + b * p[1][1] + c * p[2][1],
                     ];
-                    let inside = (0..3).any(|k| {
-                        (x[0] - p[k][0]).hypot(x[1] - p[k][1]) < r[k]
-                    });
+                    let inside = (0..3).any(|k| (x[0] - p[k][0]).hypot(x[1] - p[k][1]) < r[k]);
                     all_in &= inside;
                 }
             }
@@ -487,7 +503,10 @@ mod tests {
                 assert!(all_in, "claimed covered but a sample is free: {p:?} {r:?}");
             }
         }
-        assert!(covered_count > 100, "rule too weak to be tested: {covered_count}");
+        assert!(
+            covered_count > 100,
+            "rule too weak to be tested: {covered_count}"
+        );
     }
 
     #[test]

@@ -30,7 +30,9 @@ pub fn check_cells(cells: &SliceCells, samples: usize) -> Vec<String> {
             let t = s as f64 / n as f64;
             let p = P2::new(a.x + t * (b.x - a.x), a.y + t * (b.y - a.y));
             if !in_disc(&p, &a) && !in_disc(&p, &b) {
-                problems.push(format!("blocked edge {i} ({a:?}, {b:?}): point {p:?} is free"));
+                problems.push(format!(
+                    "blocked edge {i} ({a:?}, {b:?}): point {p:?} is free"
+                ));
                 break;
             }
         }
@@ -86,7 +88,9 @@ fn p2(p: [f64; 2]) -> P2 {
 }
 
 fn point_in_closed_triangle(p: &P2, t: &[[f64; 2]; 3]) -> bool {
-    let o: Vec<f64> = (0..3).map(|i| orient(&p2(t[i]), &p2(t[(i + 1) % 3]), p)).collect();
+    let o: Vec<f64> = (0..3)
+        .map(|i| orient(&p2(t[i]), &p2(t[(i + 1) % 3]), p))
+        .collect();
     o.iter().all(|&x| x >= 0.0) || o.iter().all(|&x| x <= 0.0)
 }
 
@@ -94,7 +98,12 @@ fn point_in_closed_triangle(p: &P2, t: &[[f64; 2]; 3]) -> bool {
 fn overlap_brute(a: &[[f64; 2]; 3], b: &[[f64; 2]; 3]) -> bool {
     for i in 0..3 {
         for j in 0..3 {
-            if segments_intersect(&p2(a[i]), &p2(a[(i + 1) % 3]), &p2(b[j]), &p2(b[(j + 1) % 3])) {
+            if segments_intersect(
+                &p2(a[i]),
+                &p2(a[(i + 1) % 3]),
+                &p2(b[j]),
+                &p2(b[(j + 1) % 3]),
+            ) {
                 return true;
             }
         }

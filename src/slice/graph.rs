@@ -147,7 +147,11 @@ pub fn slice_pair_joins(
     uf.union(nk, inf);
     let mut joins = Vec::new();
     // One direction: triangles of `a` against triangles and outer face of `b`.
-    let mut sweep = |a: &SliceFree, oa: u32, b: &SliceFree, tree_b: &RTree<TriEntry>, ob: u32,
+    let mut sweep = |a: &SliceFree,
+                     oa: u32,
+                     b: &SliceFree,
+                     tree_b: &RTree<TriEntry>,
+                     ob: u32,
                      uf: &mut Local,
                      check_triangles: bool| {
         for t in &a.triangles {
@@ -201,17 +205,36 @@ mod tests {
         // Tips pointing at each other with a gap: separated by an edge's line.
         let f = [[0.0, 0.0], [-1.0, -0.1], [-1.0, 0.1]];
         let g = [[0.01, 0.0], [2.0, 5.0], [2.0, -5.0]];
-        let g = ccw(FreeTriangle { p: g, rad: [0.0; 3], comp: 0 }).p;
-        let f = ccw(FreeTriangle { p: f, rad: [0.0; 3], comp: 0 }).p;
+        let g = ccw(FreeTriangle {
+            p: g,
+            rad: [0.0; 3],
+            comp: 0,
+        })
+        .p;
+        let f = ccw(FreeTriangle {
+            p: f,
+            rad: [0.0; 3],
+            comp: 0,
+        })
+        .p;
         assert!(!triangles_overlap(&f, &g));
     }
 
     #[test]
     fn hull_interior_is_open() {
         let hull = [[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [0.0, 4.0]];
-        assert!(inside_open_hull(&[[1.0, 1.0], [2.0, 1.0], [1.0, 2.0]], &hull));
-        assert!(!inside_open_hull(&[[0.0, 1.0], [2.0, 1.0], [1.0, 2.0]], &hull));
-        assert!(!inside_open_hull(&[[1.0, 1.0], [2.0, 1.0], [1.0, 2.0]], &[]));
+        assert!(inside_open_hull(
+            &[[1.0, 1.0], [2.0, 1.0], [1.0, 2.0]],
+            &hull
+        ));
+        assert!(!inside_open_hull(
+            &[[0.0, 1.0], [2.0, 1.0], [1.0, 2.0]],
+            &hull
+        ));
+        assert!(!inside_open_hull(
+            &[[1.0, 1.0], [2.0, 1.0], [1.0, 2.0]],
+            &[]
+        ));
     }
 
     #[test]
@@ -227,11 +250,23 @@ mod tests {
                 })
                 .collect();
             if n == 4 {
-                h = vec![[0.0, 0.0], [1.0, 0.0], [2.0, 0.0], [2.0, 2.0], [1.0, 2.0], [0.0, 2.0], [0.0, 1.0]];
+                h = vec![
+                    [0.0, 0.0],
+                    [1.0, 0.0],
+                    [2.0, 0.0],
+                    [2.0, 2.0],
+                    [1.0, 2.0],
+                    [0.0, 2.0],
+                    [0.0, 1.0],
+                ];
             }
             for _ in 0..4000 {
                 let p = [rng.random_range(-3.5..3.5), rng.random_range(-2.5..2.5)];
-                let p = if rng.random_range(0..4) == 0 { h[rng.random_range(0..h.len())] } else { p };
+                let p = if rng.random_range(0..4) == 0 {
+                    h[rng.random_range(0..h.len())]
+                } else {
+                    p
+                };
                 let brute = (0..h.len()).all(|i| orient(h[i], h[(i + 1) % h.len()], p) > 0.0);
                 assert_eq!(strictly_inside_convex(&h, p), brute, "{h:?} {p:?}");
             }

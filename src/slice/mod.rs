@@ -152,22 +152,23 @@ impl SliceMethod {
         if object.discs.is_empty() {
             return Err(refuse("the object has no discs".into()));
         }
-        if let Some((i, d)) = object
-            .discs
-            .iter()
-            .enumerate()
-            .find(|(_, d)| !(d.r > 0.0 && d.x.is_finite() && d.y.is_finite() && d.r.is_finite()))
+        if let Some((i, d)) =
+            object.discs.iter().enumerate().find(|(_, d)| {
+                !(d.r > 0.0 && d.x.is_finite() && d.y.is_finite() && d.r.is_finite())
+            })
         {
-            return Err(refuse(format!("object disc {i} = {d:?} is not a finite disc of positive radius")));
+            return Err(refuse(format!(
+                "object disc {i} = {d:?} is not a finite disc of positive radius"
+            )));
         }
-        if let Some((j, d)) = scene
-            .obstacles
-            .discs
-            .iter()
-            .enumerate()
-            .find(|(_, d)| !(d.r > 0.0 && d.x.is_finite() && d.y.is_finite() && d.r.is_finite()))
+        if let Some((j, d)) =
+            scene.obstacles.discs.iter().enumerate().find(|(_, d)| {
+                !(d.r > 0.0 && d.x.is_finite() && d.y.is_finite() && d.r.is_finite())
+            })
         {
-            return Err(refuse(format!("obstacle disc {j} = {d:?} is not a finite disc of positive radius")));
+            return Err(refuse(format!(
+                "obstacle disc {j} = {d:?} is not a finite disc of positive radius"
+            )));
         }
         let r = object.min_radius();
         let rho = object.rho();
@@ -177,14 +178,25 @@ impl SliceMethod {
         if slices_given == Some(0) {
             return Err(rd.reject("slices", 0, "must be at least 1"));
         }
-        let key_of_s = if slices_given.is_some() { "slices" } else { "eps_frac" };
+        let key_of_s = if slices_given.is_some() {
+            "slices"
+        } else {
+            "eps_frac"
+        };
         let too_many = |s: usize| {
             rd.reject(
                 key_of_s,
-                given.get(key_of_s).cloned().unwrap_or_else(|| DEFAULT_EPS_FRAC.to_string()),
+                given
+                    .get(key_of_s)
+                    .cloned()
+                    .unwrap_or_else(|| DEFAULT_EPS_FRAC.to_string()),
                 format!(
                     "needs {} slices, more than max_slices = {max_slices}",
-                    if s == usize::MAX { "too many".to_string() } else { s.to_string() }
+                    if s == usize::MAX {
+                        "too many".to_string()
+                    } else {
+                        s.to_string()
+                    }
                 ),
             )
         };
@@ -262,7 +274,11 @@ impl Method for SliceMethod {
         Self::specs()
     }
 
-    fn prepare(&self, scene: &Scene, given: &BTreeMap<String, String>) -> Result<Box<dyn Prepared>> {
+    fn prepare(
+        &self,
+        scene: &Scene,
+        given: &BTreeMap<String, String>,
+    ) -> Result<Box<dyn Prepared>> {
         Ok(Box::new(SlicePrepared::new(scene, given)?))
     }
 }
@@ -300,7 +316,8 @@ impl SlicePrepared {
                 .slices
                 .par_iter()
                 .map(|sl| {
-                    let discs = slice_discs(obstacles, object, sl.phi, shrink, grid.as_ref(), margin);
+                    let discs =
+                        slice_discs(obstacles, object, sl.phi, shrink, grid.as_ref(), margin);
                     let b = cells::build_cells(discs, tol)?;
                     let mut free = b.free();
                     for t in free.triangles.iter_mut() {
@@ -424,7 +441,10 @@ impl Prepared for SlicePrepared {
         p.insert("rho".into(), ParamValue::Float(s.rho));
         p.insert("diam".into(), ParamValue::Float(s.diam));
         p.insert("max_slices".into(), ParamValue::Int(s.max_slices as i64));
-        p.insert("volume_depth".into(), ParamValue::Int(s.volume_depth as i64));
+        p.insert(
+            "volume_depth".into(),
+            ParamValue::Int(s.volume_depth as i64),
+        );
         p.insert("prune".into(), ParamValue::Bool(s.prune));
         p.insert("prune_margin".into(), ParamValue::Float(s.prune_margin));
         p
@@ -463,7 +483,14 @@ impl SlicePrepared {
             .slices
             .iter()
             .map(|sl| {
-                slice_discs(&self.obstacles, &self.object, sl.phi, st.partition.shrink, grid.as_ref(), st.prune_margin)
+                slice_discs(
+                    &self.obstacles,
+                    &self.object,
+                    sl.phi,
+                    st.partition.shrink,
+                    grid.as_ref(),
+                    st.prune_margin,
+                )
             })
             .collect()
     }

@@ -107,7 +107,11 @@ impl Partition {
         let slices = (0..s)
             .map(|k| {
                 let lo = k as f64 * dphi;
-                let hi = if k + 1 == s { TAU } else { (k + 1) as f64 * dphi };
+                let hi = if k + 1 == s {
+                    TAU
+                } else {
+                    (k + 1) as f64 * dphi
+                };
                 SliceInterval { phi: lo, lo, hi }
             })
             .collect();
@@ -192,7 +196,11 @@ mod tests {
 
     #[test]
     fn slices_cover_the_circle() {
-        for p in [Partition::tight(7, 2.0), Partition::paper(0.4, 0.1), Partition::paper(TAU / 5.0, 0.1)] {
+        for p in [
+            Partition::tight(7, 2.0),
+            Partition::paper(0.4, 0.1),
+            Partition::paper(TAU / 5.0, 0.1),
+        ] {
             let mut total = 0.0;
             for (k, sl) in p.slices.iter().enumerate() {
                 total += sl.width();

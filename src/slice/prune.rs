@@ -75,7 +75,12 @@ impl DepthGrid {
         if obstacles.is_empty() {
             return None;
         }
-        let (mut x0, mut y0, mut x1, mut y1) = (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
+        let (mut x0, mut y0, mut x1, mut y1) = (
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+        );
         let mut rmin = f64::INFINITY;
         for d in obstacles {
             x0 = x0.min(d.x - d.r);
@@ -118,7 +123,12 @@ impl DepthGrid {
         // Squared distance (in cells) to the nearest non-solid cell centre.
         let mut g: Vec<f64> = solid.iter().map(|&s| if s { FAR } else { 0.0 }).collect();
         let n = nx.max(ny);
-        let (mut f, mut out, mut v, mut z) = (vec![0.0; n], vec![0.0; n], vec![0usize; n], vec![0.0; n + 1]);
+        let (mut f, mut out, mut v, mut z) = (
+            vec![0.0; n],
+            vec![0.0; n],
+            vec![0usize; n],
+            vec![0.0; n + 1],
+        );
         for j in 0..ny {
             f[..nx].copy_from_slice(&g[j * nx..(j + 1) * nx]);
             dt1(&f[..nx], &mut out[..nx], &mut v, &mut z);

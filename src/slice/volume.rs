@@ -49,7 +49,13 @@ impl SliceGeometry<'_> {
     /// Whether every object disc at `(c, phi)` with radius `r_i + grow(i)` clears the
     /// obstacles by at least `at_least` (`all`), or some disc clears them by at most `at_least`
     /// (`!all`: used with a negative bound for "penetrates by more than"). Stops early.
-    fn clearance_test(&self, c: &P2, grow: impl Fn(&Disc) -> f64, at_least: f64, all: bool) -> bool {
+    fn clearance_test(
+        &self,
+        c: &P2,
+        grow: impl Fn(&Disc) -> f64,
+        at_least: f64,
+        all: bool,
+    ) -> bool {
         let (s, co) = self.phi.sin_cos();
         let mut it = self.object.iter().map(|d| {
             let p = P2::new(c.x + co * d.x - s * d.y, c.y + s * d.x + co * d.y);
@@ -64,7 +70,8 @@ impl SliceGeometry<'_> {
 
     fn classify(&self, t: [[f64; 2]; 3], depth: u32, out: &mut AreaBounds) {
         let area = 0.5
-            * ((t[1][0] - t[0][0]) * (t[2][1] - t[0][1]) - (t[1][1] - t[0][1]) * (t[2][0] - t[0][0]))
+            * ((t[1][0] - t[0][0]) * (t[2][1] - t[0][1])
+                - (t[1][1] - t[0][1]) * (t[2][0] - t[0][0]))
                 .abs();
         if area == 0.0 {
             return;
