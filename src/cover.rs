@@ -69,6 +69,9 @@ impl CoverResult {
 pub fn inner_cover(polygon: &Polygon, params: &CoverParameters) -> CoverResult {
     let r = params.radius;
     let clearance = r * (1.0 + params.margin_frac);
+    // Candidates are placed a little beyond `clearance` so that the keep-test below
+    // (`boundary_distance >= clearance`) does not reject them by one rounding error.
+    let place = clearance * (1.0 + 1e-9);
     let step = (params.boundary_spacing * r).max(f64::MIN_POSITIVE);
     let mut candidates: Vec<P2> = Vec::new();
     let verts = polygon.vertices();
@@ -86,12 +89,21 @@ pub fn inner_cover(polygon: &Polygon, params: &CoverParameters) -> CoverResult {
         let k = (len / step).ceil().max(1.0) as usize;
         for s in 0..=k {
             let t = s as f64 / k as f64;
-            candidates.push(a + d * t + normal * clearance);
+            candidates.push(a + d * t + normal * place);
         }
         // Around a reflex vertex (interior angle > pi) the offset is an arc about the vertex.
         let c = verts[(i + 2) % n];
         let e = c - b;
         let cross = d.x * e.y - d.y * e.x;
+        if cross > 0.0 && e.norm() > 0.0 {
+            // A convex vertex: the eroded polygon's corner lies on the bisector, where both
+            // edges' offsets meet. Without it a thin strip of E loses its ends.
+            let n2 = V2::new(-e.y, e.x) / e.norm();
+            let denom = 1.0 + normal.dot(&n2);
+            if denom > 1e-12 {
+                candidates.push(b + (normal + n2) * (place / denom));
+            }
+        }
         if cross < 0.0 {
             let n2 = V2::new(-e.y, e.x) / e.norm();
             let a0 = normal.y.atan2(normal.x);
@@ -103,7 +115,7 @@ pub fn inner_cover(polygon: &Polygon, params: &CoverParameters) -> CoverResult {
             let m = (arc / step).ceil().max(1.0) as usize;
             for s in 1..m {
                 let ang = a0 + (a1 - a0) * s as f64 / m as f64;
-                candidates.push(b + V2::new(ang.cos(), ang.sin()) * clearance);
+                candidates.push(b + V2::new(ang.cos(), ang.sin()) * place);
             }
         }
     }
@@ -229,5 +241,26 @@ mod tests {
                 assert!(covered, "{p:?} not covered");
             }
         }
+    }
+
+    /// Regression: edge samples placed at exactly the clearance were rejected by one rounding
+    /// error, depending on the coordinates' binade (this rectangle, 32 wide, got no disc at
+    /// R = 15).
+    #[test]
+    fn regression_rounding_does_not_drop_edge_samples() {
+        let wall = Polygon::rect(190.0, -32.0, 222.0, 23.5);
+        let c = inner_cover(&wall, &CoverParameters::new(15.0));
+        assert!(c.disc_count() >= 3, "{}", c.disc_count());
+        assert_strictly_inside(&wall, &c.discs);
+    }
+
+    /// Regression: a thin strip of the eroded polygon keeps its ends (the convex corners of E).
+    #[test]
+    fn regression_thin_strip_keeps_its_ends() {
+        let wall = Polygon::rect(0.0, 0.0, 25.0, 100.0);
+        let c = inner_cover(&wall, &CoverParameters::new(10.0));
+        let top = c.discs.iter().map(|d| d.y + d.r).fold(f64::MIN, f64::max);
+        let bottom = c.discs.iter().map(|d| d.y - d.r).fold(f64::MAX, f64::min);
+        assert!(top > 100.0 - 1e-3 && bottom < 1e-3, "{bottom} {top}");
     }
 }

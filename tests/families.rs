@@ -113,21 +113,23 @@ fn poly_radius(scene: &Scene) -> f64 {
 /// `motion(a, b) < clr(a) + clr(b)` (METHOD.md section 6), with a safety factor.
 fn path_is_free(scene: &Scene, path: &[Pose]) -> bool {
     let rho = poly_radius(scene);
-    let clr: Vec<f64> = path.iter().map(|p| clearance(scene, p)).collect();
-    if std::env::var("DEBUG_PATH").is_ok() {
-        let (i, m) =
-            clr.iter().enumerate().fold(
-                (0, f64::INFINITY),
-                |b, (i, &c)| if c < b.1 { (i, c) } else { b },
-            );
-        eprintln!("min clearance {m} at {:?}", path[i]);
+    let mut prev: Option<(Pose, f64)> = None;
+    for p in path {
+        let c = clearance(scene, p);
+        if c <= 0.0 {
+            return false;
+        }
+        if let Some((q, cq)) = prev {
+            let dth = (q.theta - p.theta).abs();
+            let motion =
+                ((q.x - p.x).powi(2) + (q.y - p.y).powi(2)).sqrt() + 2.0 * (0.5 * dth).sin() * rho;
+            if motion >= 0.9 * (c + cq) {
+                return false;
+            }
+        }
+        prev = Some((*p, c));
     }
-    path.windows(2).zip(clr.windows(2)).all(|(w, c)| {
-        let dth = (w[0].theta - w[1].theta).abs();
-        let motion = ((w[0].x - w[1].x).powi(2) + (w[0].y - w[1].y).powi(2)).sqrt()
-            + 2.0 * (0.5 * dth).sin() * rho;
-        c[0] > 0.0 && c[1] > 0.0 && motion < 0.9 * (c[0] + c[1])
-    })
+    true
 }
 
 fn lerp_path(a: Pose, b: Pose, steps: usize) -> Vec<Pose> {

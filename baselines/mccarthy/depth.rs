@@ -22,6 +22,8 @@
 use crate::geometry::{Disc, Pose};
 use rstar::primitives::GeomWithData;
 use rstar::RTree;
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
 
 /// Which certified penetration bound.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -40,6 +42,27 @@ impl Depth {
 }
 
 type Entry = GeomWithData<[f64; 2], u32>;
+
+/// A candidate boundary point: distance from the centre, the point, the discs it lies on.
+#[derive(Clone, Copy, Debug)]
+struct Cand(f64, [f64; 2], [usize; 2]);
+
+impl PartialEq for Cand {
+    fn eq(&self, other: &Self) -> bool {
+        self.0.total_cmp(&other.0).is_eq()
+    }
+}
+impl Eq for Cand {}
+impl PartialOrd for Cand {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Cand {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        self.0.total_cmp(&other.0)
+    }
+}
 
 /// Obstacle discs behind an R-tree, and the object's discs.
 pub struct Penetration {
@@ -97,7 +120,10 @@ impl Penetration {
             }
             let depth = match self.depth {
                 Depth::Pair => pair,
-                Depth::Union => union_depth([c.x, c.y], &near, window, self.tol).max(pair),
+                Depth::Union if pair < window => {
+                    union_depth([c.x, c.y], &near, window, self.tol).max(pair)
+                }
+                Depth::Union => pair,
             };
             best = Some(best.map_or(depth, |b: f64| b.max(depth)));
         }
@@ -109,27 +135,39 @@ impl Penetration {
 /// `(x, y, rho)`, capped at `window`, biased low (see the module documentation). `discs` must
 /// hold every disc that meets the window.
 fn union_depth(c: [f64; 2], discs: &[(f64, f64, f64)], window: f64, tol: f64) -> f64 {
-    let covered = |q: [f64; 2], skip: [usize; 2]| {
-        discs.iter().enumerate().any(|(k, &(x, y, r))| {
-            k != skip[0] && k != skip[1] && ((q[0] - x).powi(2) + (q[1] - y).powi(2)).sqrt() < r - tol
+    // The depth in the deepest single disc: every candidate closer than that lies inside it.
+    let pair = discs
+        .iter()
+        .map(|&(x, y, r)| r - ((c[0] - x).powi(2) + (c[1] - y).powi(2)).sqrt())
+        .fold(0.0, f64::max);
+    let floor = pair * (1.0 - 1e-9) - tol;
+    // Candidate boundary points between `floor` and the window, nearest first; the first one
+    // that no other disc covers is the nearest point of the complement. Only circles that pass
+    // within the window of `c` can carry one.
+    let near: Vec<usize> = (0..discs.len())
+        .filter(|&j| {
+            let (x, y, r) = discs[j];
+            let l = ((c[0] - x).powi(2) + (c[1] - y).powi(2)).sqrt();
+            (l - r).abs() < window
         })
-    };
-    let mut best = window;
-    let consider = |q: [f64; 2], skip: [usize; 2], best: &mut f64| {
+        .collect();
+    let mut cands: Vec<Reverse<Cand>> = Vec::with_capacity(4 * near.len());
+    let mut push = |q: [f64; 2], skip: [usize; 2]| {
         let d = ((q[0] - c[0]).powi(2) + (q[1] - c[1]).powi(2)).sqrt();
-        if d < *best && !covered(q, skip) {
-            *best = d;
+        if d < window && d >= floor {
+            cands.push(Reverse(Cand(d, q, skip)));
         }
     };
-    for (j, &(x, y, r)) in discs.iter().enumerate() {
+    for &j in &near {
+        let (x, y, r) = discs[j];
         let (dx, dy) = (c[0] - x, c[1] - y);
         let l = (dx * dx + dy * dy).sqrt();
         let u = if l > 1e-12 * r { [dx / l, dy / l] } else { [1.0, 0.0] };
-        consider([x + r * u[0], y + r * u[1]], [j, j], &mut best);
+        push([x + r * u[0], y + r * u[1]], [j, j]);
     }
-    for j in 0..discs.len() {
+    for (a, &j) in near.iter().enumerate() {
         let (xj, yj, rj) = discs[j];
-        for k in (j + 1)..discs.len() {
+        for &k in &near[a + 1..] {
             let (xk, yk, rk) = discs[k];
             let (dx, dy) = (xk - xj, yk - yj);
             let d2 = dx * dx + dy * dy;
@@ -141,8 +179,21 @@ fn union_depth(c: [f64; 2], discs: &[(f64, f64, f64)], window: f64, tol: f64) ->
             let h = (rj * rj - a * a).max(0.0).sqrt();
             let (mx, my) = (xj + a * dx / d, yj + a * dy / d);
             let (px, py) = (-dy / d * h, dx / d * h);
-            consider([mx + px, my + py], [j, k], &mut best);
-            consider([mx - px, my - py], [j, k], &mut best);
+            push([mx + px, my + py], [j, k]);
+            push([mx - px, my - py], [j, k]);
+        }
+    }
+    let covered = |q: [f64; 2], skip: [usize; 2]| {
+        discs.iter().enumerate().any(|(k, &(x, y, r))| {
+            k != skip[0] && k != skip[1] && ((q[0] - x).powi(2) + (q[1] - y).powi(2)).sqrt() < r - tol
+        })
+    };
+    let mut heap = BinaryHeap::from(cands);
+    let mut best = window;
+    while let Some(Reverse(Cand(d, q, skip))) = heap.pop() {
+        if !covered(q, skip) {
+            best = d;
+            break;
         }
     }
     let scale = discs.iter().map(|d| d.2).fold(0.0, f64::max);
