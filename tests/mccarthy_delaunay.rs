@@ -36,10 +36,16 @@ fn grid(m: usize) -> Vec<[f64; 3]> {
 /// exact predicates).
 fn circumsphere(c: &[[f64; 3]; 4]) -> Option<([f64; 3], f64)> {
     let a = c[0];
-    let rows: Vec<[f64; 3]> = (1..4).map(|i| std::array::from_fn(|k| c[i][k] - a[k])).collect();
-    let rhs: Vec<f64> = rows.iter().map(|r| 0.5 * (r[0] * r[0] + r[1] * r[1] + r[2] * r[2])).collect();
+    let rows: Vec<[f64; 3]> = (1..4)
+        .map(|i| std::array::from_fn(|k| c[i][k] - a[k]))
+        .collect();
+    let rhs: Vec<f64> = rows
+        .iter()
+        .map(|r| 0.5 * (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]))
+        .collect();
     let det = |m: [[f64; 3]; 3]| {
-        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
             + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
     };
     let m = [rows[0], rows[1], rows[2]];
@@ -63,7 +69,10 @@ fn circumsphere(c: &[[f64; 3]; 4]) -> Option<([f64; 3], f64)> {
 fn brute_force_empty_spheres(points: &[[f64; 3]], dt: &Delaunay3) {
     for t in dt.finite_tets() {
         let c = dt.corners(t);
-        assert!(signed_volume(&c[0], &c[1], &c[2], &c[3]) > 0.0, "tet {t} not positive");
+        assert!(
+            signed_volume(&c[0], &c[1], &c[2], &c[3]) > 0.0,
+            "tet {t} not positive"
+        );
         let sphere = circumsphere(&c);
         for p in points {
             assert!(
@@ -72,7 +81,10 @@ fn brute_force_empty_spheres(points: &[[f64; 3]], dt: &Delaunay3) {
             );
             if let Some((o, r2)) = sphere {
                 let d2: f64 = (0..3).map(|k| ((p[k] - c[0][k]) - o[k]).powi(2)).sum();
-                assert!(d2 >= r2 * (1.0 - 1e-9) - 1e-12, "tet {t}: {p:?} inside (float)");
+                assert!(
+                    d2 >= r2 * (1.0 - 1e-9) - 1e-12,
+                    "tet {t}: {p:?} inside (float)"
+                );
             }
         }
     }
@@ -101,7 +113,11 @@ fn finite_volume(dt: &Delaunay3) -> f64 {
 fn cube_corners_are_cospherical() {
     let dt = check(&cube_corners(), 0);
     assert!(dt.finite_tets().count() >= 5);
-    assert!((finite_volume(&dt) - 1.0).abs() < 1e-12, "{}", finite_volume(&dt));
+    assert!(
+        (finite_volume(&dt) - 1.0).abs() < 1e-12,
+        "{}",
+        finite_volume(&dt)
+    );
 }
 
 #[test]
@@ -109,7 +125,11 @@ fn integer_grid_is_fully_degenerate() {
     for seed in 0..3 {
         let pts = grid(5);
         let dt = check(&pts, seed);
-        assert!((finite_volume(&dt) - 64.0).abs() < 1e-9, "{}", finite_volume(&dt));
+        assert!(
+            (finite_volume(&dt) - 64.0).abs() < 1e-9,
+            "{}",
+            finite_volume(&dt)
+        );
     }
 }
 
@@ -130,7 +150,9 @@ fn coplanar_points_give_no_finite_tetrahedra() {
 
 #[test]
 fn collinear_points() {
-    let pts: Vec<[f64; 3]> = (0..50).map(|i| [i as f64, 2.0 * i as f64, -(i as f64)]).collect();
+    let pts: Vec<[f64; 3]> = (0..50)
+        .map(|i| [i as f64, 2.0 * i as f64, -(i as f64)])
+        .collect();
     let dt = check(&pts, 0);
     assert_eq!(dt.finite_tets().count(), 0);
 }
@@ -167,8 +189,9 @@ fn duplicates_are_merged() {
         assert_eq!(pts[r], pts[i]);
         assert_eq!(dt.representative(r) as usize, r);
     }
-    let distinct: std::collections::BTreeSet<usize> =
-        (0..pts.len()).map(|i| dt.representative(i) as usize).collect();
+    let distinct: std::collections::BTreeSet<usize> = (0..pts.len())
+        .map(|i| dt.representative(i) as usize)
+        .collect();
     assert_eq!(distinct.len(), 108);
     // All identical.
     let same = vec![[1.0, 2.0, 3.0]; 30];
@@ -193,7 +216,13 @@ fn clustered_and_anisotropic_inputs() {
         .collect();
     check(&pts, 0);
     pts = (0..300)
-        .map(|_| [rng.random::<f64>() * 1e3, rng.random::<f64>(), rng.random::<f64>() * 1e-3])
+        .map(|_| {
+            [
+                rng.random::<f64>() * 1e3,
+                rng.random::<f64>(),
+                rng.random::<f64>() * 1e-3,
+            ]
+        })
         .collect();
     check(&pts, 0);
 }

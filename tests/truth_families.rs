@@ -30,8 +30,9 @@ fn specs() -> Vec<String> {
 fn opts() -> TruthOptions {
     TruthOptions {
         witness: WitnessOptions {
+            // Bounded by iterations (deterministic); the time limit is only a safety net.
             max_iterations: 200_000,
-            max_time: 3.0,
+            max_time: 120.0,
             ..WitnessOptions::default()
         },
         ..TruthOptions::default()
@@ -128,7 +129,10 @@ fn no_polygon_witness_crosses_designed_walls() {
 fn family_witnesses_recheck_and_tampering_is_caught() {
     for spec in specs() {
         let scene = build_family(&spec).unwrap();
-        let o = WitnessOptions::default();
+        // Deterministic budget: iterations, not wall time (a loaded machine must not fail it).
+        let o = WitnessOptions::default()
+            .with_max_iterations(200_000)
+            .with_max_time(120.0);
         for (i, a) in scene.probes.iter().enumerate() {
             for b in scene.probes.iter().skip(i + 1) {
                 if a.region.is_none() || a.region != b.region {

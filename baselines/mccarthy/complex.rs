@@ -284,10 +284,11 @@ fn cross_section(t: &[[f64; 3]; 4], z0: f64, tol: f64) -> Option<Vec<[f64; 2]>> 
 fn hulls_may_overlap(a: &[[f64; 2]], b: &[[f64; 2]], tol: f64) -> bool {
     let separated = |axis: [f64; 2]| -> bool {
         let proj = |s: &[[f64; 2]]| {
-            s.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
-                let x = p[0] * axis[0] + p[1] * axis[1];
-                (lo.min(x), hi.max(x))
-            })
+            s.iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                    let x = p[0] * axis[0] + p[1] * axis[1];
+                    (lo.min(x), hi.max(x))
+                })
         };
         let (alo, ahi) = proj(a);
         let (blo, bhi) = proj(b);
@@ -327,7 +328,12 @@ fn bbox(s: &[[f64; 2]], grow: f64) -> AABB<[f64; 2]> {
 
 impl Complex {
     /// Builds the complex on a triangulation of `lp.points`.
-    pub fn build(dt: Delaunay3, lp: &LiftedPoints, bx: &LiftedBox, opts: &ComplexOptions) -> Complex {
+    pub fn build(
+        dt: Delaunay3,
+        lp: &LiftedPoints,
+        bx: &LiftedBox,
+        opts: &ComplexOptions,
+    ) -> Complex {
         let slots = dt.slot_count();
         let tol = opts.tol;
         let radius = |v: u32| lp.radii[v as usize];
@@ -589,12 +595,20 @@ mod tests {
             let below = volume_below(&t, c);
             let mirrored: [[f64; 3]; 4] = t.map(|p| [p[0], p[1], -p[2]]);
             let above = volume_below(&mirrored, -c);
-            assert!((below + above - full).abs() < 1e-12 * (1.0 + full), "{below} + {above} != {full}");
+            assert!(
+                (below + above - full).abs() < 1e-12 * (1.0 + full),
+                "{below} + {above} != {full}"
+            );
             assert!(below >= -1e-15 && below <= full + 1e-15);
         }
         // Monotone in c and exact for a unit corner tetrahedron: volume below c is c^3 / 6
         // for the tetrahedron with apex at the origin pointing up... (x + y <= z, 0 <= z <= 1).
-        let t = [[0.0, 0.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 1.0], [0.0, 1.0, 1.0]];
+        let t = [
+            [0.0, 0.0, 0.0],
+            [0.0, 0.0, 1.0],
+            [1.0, 0.0, 1.0],
+            [0.0, 1.0, 1.0],
+        ];
         for c in [0.25, 0.5, 0.9] {
             assert!((volume_below(&t, c) - c * c * c / 6.0).abs() < 1e-12);
         }
@@ -610,28 +624,51 @@ mod tests {
             pts.push(std::array::from_fn(|k| ((i >> k) & 1) as f64));
         }
         let dt = Delaunay3::new(&pts, 1).unwrap();
-        let v: f64 = dt.finite_tets().map(|t| slab_volume(&dt.corners(t), 0.3, 0.7)).sum();
+        let v: f64 = dt
+            .finite_tets()
+            .map(|t| slab_volume(&dt.corners(t), 0.3, 0.7))
+            .sum();
         assert!(v <= 0.4 + 1e-9 && v > 0.4 * (1.0 - 1e-3), "{v}");
     }
 
     #[test]
     fn cross_sections_and_overlap() {
-        let t = [[0.0, 0.0, -1.0], [1.0, 0.0, 1.0], [0.0, 1.0, 1.0], [0.0, 0.0, 1.0]];
+        let t = [
+            [0.0, 0.0, -1.0],
+            [1.0, 0.0, 1.0],
+            [0.0, 1.0, 1.0],
+            [0.0, 0.0, 1.0],
+        ];
         let s = cross_section(&t, 0.0, 1e-12).unwrap();
         assert_eq!(s.len(), 3);
         assert!(cross_section(&t, 1.5, 1e-12).is_none());
         let sq = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
         let moved = |dx: f64, dy: f64| sq.map(|p| [p[0] + dx, p[1] + dy]);
         assert!(hulls_may_overlap(&sq, &moved(0.5, 0.5), 1e-9));
-        assert!(hulls_may_overlap(&sq, &moved(1.0, 0.0), 1e-9), "touching counts");
+        assert!(
+            hulls_may_overlap(&sq, &moved(1.0, 0.0), 1e-9),
+            "touching counts"
+        );
         assert!(!hulls_may_overlap(&sq, &moved(1.1, 0.0), 1e-9));
         // Diagonal separation that no coordinate axis shows.
         let tri_a = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]];
         let tri_b = [[1.0, 1.0], [0.6, 1.0], [1.0, 0.6]];
         assert!(!hulls_may_overlap(&tri_a, &tri_b, 1e-9));
         // Points and segments.
-        assert!(hulls_may_overlap(&[[0.5, 0.5]], &[[0.0, 0.0], [1.0, 1.0]], 1e-9));
-        assert!(!hulls_may_overlap(&[[0.5, 0.6]], &[[0.0, 0.0], [1.0, 1.0]], 1e-9));
-        assert!(!hulls_may_overlap(&[[2.0, 2.0]], &[[0.0, 0.0], [1.0, 1.0]], 1e-9));
+        assert!(hulls_may_overlap(
+            &[[0.5, 0.5]],
+            &[[0.0, 0.0], [1.0, 1.0]],
+            1e-9
+        ));
+        assert!(!hulls_may_overlap(
+            &[[0.5, 0.6]],
+            &[[0.0, 0.0], [1.0, 1.0]],
+            1e-9
+        ));
+        assert!(!hulls_may_overlap(
+            &[[2.0, 2.0]],
+            &[[0.0, 0.0], [1.0, 1.0]],
+            1e-9
+        ));
     }
 }

@@ -51,7 +51,7 @@ pub fn simplex_covered(xs: &[[f64; 3]], rs: &[f64]) -> bool {
     let k = xs.len();
     debug_assert!(k == 3 || k == 4);
     debug_assert_eq!(rs.len(), k);
-    if rs.iter().any(|&r| !(r > 0.0)) {
+    if rs.iter().any(|&r| r.is_nan() || r <= 0.0) {
         return false;
     }
     let mut d2: f64 = 0.0;
@@ -60,7 +60,7 @@ pub fn simplex_covered(xs: &[[f64; 3]], rs: &[f64]) -> bool {
             d2 = d2.max(norm2(&sub(&xs[i], &xs[j])));
         }
     }
-    if !(d2 > 0.0) || !d2.is_finite() {
+    if d2 <= 0.0 || !d2.is_finite() {
         return false;
     }
     let rmax2 = rs.iter().map(|r| r * r).fold(0.0, f64::max);
@@ -218,7 +218,9 @@ mod tests {
             }
         }
         for _ in 0..count {
-            let w: Vec<f64> = (0..k).map(|_| -rng.random::<f64>().max(1e-300).ln()).collect();
+            let w: Vec<f64> = (0..k)
+                .map(|_| -rng.random::<f64>().max(1e-300).ln())
+                .collect();
             let s: f64 = w.iter().sum();
             out.push(std::array::from_fn(|c| {
                 (0..k).map(|i| w[i] / s * xs[i][c]).sum::<f64>()
@@ -228,12 +230,19 @@ mod tests {
     }
 
     fn covered_at(p: &[f64; 3], xs: &[[f64; 3]], rs: &[f64]) -> bool {
-        xs.iter().zip(rs).any(|(x, r)| norm2(&sub(p, x)).sqrt() < *r)
+        xs.iter()
+            .zip(rs)
+            .any(|(x, r)| norm2(&sub(p, x)).sqrt() < *r)
     }
 
     #[test]
     fn a_free_vertex_is_never_covered() {
-        let xs = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+        let xs = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, 0.0, 1.0],
+        ];
         assert!(!simplex_covered(&xs, &[0.0, 10.0, 10.0, 10.0]));
         assert!(simplex_covered(&xs, &[10.0, 10.0, 10.0, 10.0]));
         assert!(!simplex_covered(&xs[..3], &[5.0, 0.0, 5.0]));
@@ -244,19 +253,34 @@ mod tests {
         let p = [1.0, 2.0, 3.0];
         assert!(!simplex_covered(&[p, p, p, p], &[1.0; 4]));
         // Flat tetrahedron: the power centre system is singular, so unsure: not covered.
-        let xs = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [1.0, 1.0, 0.0]];
+        let xs = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [1.0, 1.0, 0.0],
+        ];
         assert!(!simplex_covered(&xs, &[0.8; 4]));
         // ... unless one ball holds every vertex.
         assert!(simplex_covered(&xs, &[1.5, 0.1, 0.1, 0.1]));
         // Lifted slightly, the same square of radius-0.8 balls is covered.
-        let xs = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [1.0, 1.0, 0.2]];
+        let xs = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [1.0, 1.0, 0.2],
+        ];
         assert!(simplex_covered(&xs, &[0.8; 4]));
     }
 
     #[test]
     fn equal_radii_match_the_circumradius() {
         // Regular tetrahedron with circumradius R = sqrt(3/8) * a, circumcentre inside.
-        let xs = [[1.0, 1.0, 1.0], [1.0, -1.0, -1.0], [-1.0, 1.0, -1.0], [-1.0, -1.0, 1.0]];
+        let xs = [
+            [1.0, 1.0, 1.0],
+            [1.0, -1.0, -1.0],
+            [-1.0, 1.0, -1.0],
+            [-1.0, -1.0, 1.0],
+        ];
         let circ = 3f64.sqrt();
         assert!(simplex_covered(&xs, &[circ * 1.001; 4]));
         assert!(!simplex_covered(&xs, &[circ * 0.999; 4]));
@@ -282,7 +306,10 @@ mod tests {
             if simplex_covered(&xs, &rs) {
                 claims += 1;
                 for p in probe_points(&xs, &mut rng, 3000) {
-                    assert!(covered_at(&p, &xs, &rs), "trial {trial}: {p:?} uncovered in {xs:?} {rs:?}");
+                    assert!(
+                        covered_at(&p, &xs, &rs),
+                        "trial {trial}: {p:?} uncovered in {xs:?} {rs:?}"
+                    );
                 }
             }
         }
@@ -305,7 +332,10 @@ mod tests {
             if simplex_covered(&xs, &rs) {
                 claims += 1;
                 for p in probe_points(&xs, &mut rng, 500) {
-                    assert!(covered_at(&p, &xs, &rs), "trial {trial}: {p:?} uncovered in {xs:?} {rs:?}");
+                    assert!(
+                        covered_at(&p, &xs, &rs),
+                        "trial {trial}: {p:?} uncovered in {xs:?} {rs:?}"
+                    );
                 }
             }
         }
@@ -324,13 +354,19 @@ mod tests {
                 .collect();
             let rs: Vec<f64> = (0..4).map(|_| 0.4 + rng.random::<f64>() * 0.8).collect();
             let big: Vec<f64> = rs.iter().map(|r| r - 0.05).collect();
-            if probe_points(&xs, &mut rng, 2000).iter().all(|p| covered_at(p, &xs, &big)) {
+            if probe_points(&xs, &mut rng, 2000)
+                .iter()
+                .all(|p| covered_at(p, &xs, &big))
+            {
                 ample += 1;
                 if simplex_covered(&xs, &rs) {
                     agreed += 1;
                 }
             }
         }
-        assert!(ample > 50 && agreed as f64 > 0.97 * ample as f64, "{agreed} / {ample}");
+        assert!(
+            ample > 50 && agreed as f64 > 0.97 * ample as f64,
+            "{agreed} / {ample}"
+        );
     }
 }

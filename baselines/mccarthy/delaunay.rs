@@ -184,9 +184,18 @@ impl Delaunay3 {
         let s = if extent > 0.0 { extent } else { mag.max(1.0) };
         let k = 1e3 * s;
         let mut pts = points.to_vec();
-        let dirs = [[1.0, 1.0, 1.0], [1.0, -1.0, -1.0], [-1.0, 1.0, -1.0], [-1.0, -1.0, 1.0]];
+        let dirs = [
+            [1.0, 1.0, 1.0],
+            [1.0, -1.0, -1.0],
+            [-1.0, 1.0, -1.0],
+            [-1.0, -1.0, 1.0],
+        ];
         for d in dirs {
-            pts.push([centre[0] + k * d[0], centre[1] + k * d[1], centre[2] + k * d[2]]);
+            pts.push([
+                centre[0] + k * d[0],
+                centre[1] + k * d[1],
+                centre[2] + k * d[2],
+            ]);
         }
         let mut sv = [n as u32, n as u32 + 1, n as u32 + 2, n as u32 + 3];
         if orient(&pts[n], &pts[n + 1], &pts[n + 2], &pts[n + 3]) < 0.0 {
@@ -376,7 +385,9 @@ impl Delaunay3 {
             self.fallback_scans += 1;
         }
         let t0 = found.ok_or_else(|| {
-            Error::Other(format!("delaunay: point {v} = {p:?} lies outside the super tetrahedron"))
+            Error::Other(format!(
+                "delaunay: point {v} = {p:?} lies outside the super tetrahedron"
+            ))
         })?;
         for &u in &self.tv[t0 as usize] {
             if self.pts[u as usize] == p {
@@ -469,13 +480,17 @@ impl Delaunay3 {
             }
         }
         s.edges.sort_unstable_by_key(|e| e.0);
-        if s.edges.len() % 2 != 0 {
-            return Err(Error::Other("delaunay: cavity boundary is not closed".into()));
+        if !s.edges.len().is_multiple_of(2) {
+            return Err(Error::Other(
+                "delaunay: cavity boundary is not closed".into(),
+            ));
         }
         for pair in s.edges.chunks(2) {
             let (a, b) = (pair[0], pair[1]);
             if a.0 != b.0 {
-                return Err(Error::Other("delaunay: cavity boundary is not a closed surface".into()));
+                return Err(Error::Other(
+                    "delaunay: cavity boundary is not a closed surface".into(),
+                ));
             }
             self.tn[a.1 as usize][a.2 as usize] = b.1;
             self.tn[b.1 as usize][b.2 as usize] = a.1;
@@ -502,8 +517,14 @@ impl Delaunay3 {
             for i in 0..4 {
                 let nb = self.tn[t as usize][i];
                 if nb == NONE {
-                    if !v.iter().enumerate().all(|(k, &x)| k == i || self.is_super(x)) {
-                        return Err(format!("tet {t}: face {i} has no neighbour but is not a super face"));
+                    if !v
+                        .iter()
+                        .enumerate()
+                        .all(|(k, &x)| k == i || self.is_super(x))
+                    {
+                        return Err(format!(
+                            "tet {t}: face {i} has no neighbour but is not a super face"
+                        ));
                     }
                     continue;
                 }
@@ -523,12 +544,15 @@ impl Delaunay3 {
                 }
                 let opp = &self.pts[w[j] as usize];
                 if in_sphere(&c[0], &c[1], &c[2], &c[3], opp) > 0.0 {
-                    return Err(format!("tet {t}: vertex {} of neighbour {nb} is inside its circumsphere", w[j]));
+                    return Err(format!(
+                        "tet {t}: vertex {} of neighbour {nb} is inside its circumsphere",
+                        w[j]
+                    ));
                 }
             }
         }
-        for i in 0..self.n {
-            if self.rep[i] as usize == i && !used[i] {
+        for (i, &is_used) in used.iter().enumerate().take(self.n) {
+            if self.rep[i] as usize == i && !is_used {
                 return Err(format!("input point {i} is not a vertex"));
             }
             if self.rep[i] as usize != i && self.pts[self.rep[i] as usize] != self.pts[i] {
@@ -547,7 +571,13 @@ mod tests {
     fn random_points(n: usize, seed: u64) -> Vec<[f64; 3]> {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         (0..n)
-            .map(|_| [rng.random::<f64>(), rng.random::<f64>(), rng.random::<f64>()])
+            .map(|_| {
+                [
+                    rng.random::<f64>(),
+                    rng.random::<f64>(),
+                    rng.random::<f64>(),
+                ]
+            })
             .collect()
     }
 
@@ -565,7 +595,10 @@ mod tests {
 
     #[test]
     fn refuses_non_finite() {
-        let e = Delaunay3::new(&[[0.0, f64::NAN, 0.0]], 0).err().unwrap().to_string();
+        let e = Delaunay3::new(&[[0.0, f64::NAN, 0.0]], 0)
+            .err()
+            .unwrap()
+            .to_string();
         assert!(e.contains("point 0"), "{e}");
     }
 

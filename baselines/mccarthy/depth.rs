@@ -115,7 +115,7 @@ impl Penetration {
                 pair = pair.max(rho - dist);
                 near.push((o.x, o.y, rho));
             }
-            if !(pair > 0.0) {
+            if pair.is_nan() || pair <= 0.0 {
                 continue;
             }
             let depth = match self.depth {
@@ -162,7 +162,11 @@ fn union_depth(c: [f64; 2], discs: &[(f64, f64, f64)], window: f64, tol: f64) ->
         let (x, y, r) = discs[j];
         let (dx, dy) = (c[0] - x, c[1] - y);
         let l = (dx * dx + dy * dy).sqrt();
-        let u = if l > 1e-12 * r { [dx / l, dy / l] } else { [1.0, 0.0] };
+        let u = if l > 1e-12 * r {
+            [dx / l, dy / l]
+        } else {
+            [1.0, 0.0]
+        };
         push([x + r * u[0], y + r * u[1]], [j, j]);
     }
     for (a, &j) in near.iter().enumerate() {
@@ -185,7 +189,9 @@ fn union_depth(c: [f64; 2], discs: &[(f64, f64, f64)], window: f64, tol: f64) ->
     }
     let covered = |q: [f64; 2], skip: [usize; 2]| {
         discs.iter().enumerate().any(|(k, &(x, y, r))| {
-            k != skip[0] && k != skip[1] && ((q[0] - x).powi(2) + (q[1] - y).powi(2)).sqrt() < r - tol
+            k != skip[0]
+                && k != skip[1]
+                && ((q[0] - x).powi(2) + (q[1] - y).powi(2)).sqrt() < r - tol
         })
     };
     let mut heap = BinaryHeap::from(cands);
@@ -229,9 +235,18 @@ mod tests {
         let mut deeper = 0;
         for trial in 0..400 {
             let discs: Vec<(f64, f64, f64)> = (0..12)
-                .map(|_| (rng.random::<f64>() * 6.0, rng.random::<f64>() * 6.0, 0.8 + rng.random::<f64>() * 1.5))
+                .map(|_| {
+                    (
+                        rng.random::<f64>() * 6.0,
+                        rng.random::<f64>() * 6.0,
+                        0.8 + rng.random::<f64>() * 1.5,
+                    )
+                })
                 .collect();
-            let c = [1.0 + rng.random::<f64>() * 4.0, 1.0 + rng.random::<f64>() * 4.0];
+            let c = [
+                1.0 + rng.random::<f64>() * 4.0,
+                1.0 + rng.random::<f64>() * 4.0,
+            ];
             if !inside(c, &discs) {
                 continue;
             }
@@ -240,7 +255,10 @@ mod tests {
                 .map(|&(x, y, r)| r - ((c[0] - x).powi(2) + (c[1] - y).powi(2)).sqrt())
                 .fold(f64::NEG_INFINITY, f64::max);
             let d = union_depth(c, &discs, 3.0, 1e-9);
-            assert!(d >= pair - 1e-6, "trial {trial}: union {d} below pair {pair}");
+            assert!(
+                d >= pair - 1e-6,
+                "trial {trial}: union {d} below pair {pair}"
+            );
             if d > pair + 0.1 {
                 deeper += 1;
             }
@@ -250,11 +268,17 @@ mod tests {
                 for a in 0..180 {
                     let t = a as f64 * std::f64::consts::TAU / 180.0;
                     let q = [c[0] + rad * t.cos(), c[1] + rad * t.sin()];
-                    assert!(inside(q, &discs), "trial {trial}: {q:?} at {rad} < {d} is outside");
+                    assert!(
+                        inside(q, &discs),
+                        "trial {trial}: {q:?} at {rad} < {d} is outside"
+                    );
                 }
             }
         }
-        assert!(deeper > 30, "union depth rarely beats the pair bound ({deeper})");
+        assert!(
+            deeper > 30,
+            "union depth rarely beats the pair bound ({deeper})"
+        );
     }
 
     #[test]

@@ -3,8 +3,9 @@
 //! METHOD.md section 4).
 //!
 //! Pipeline (one module per stage):
-//! 1. [`sampling`]: seeded samples of `(x, y, theta)` over the scene bounds grown by the
-//!    object's `diam` (so the box's sides are collision-free) times `[0, 2 pi)`.
+//! 1. [`sampling`]: seeded samples of `(x, y, theta)` over the obstacle discs' bounding box
+//!    grown by the object's `diam` (so the box's sides are collision-free, and every pose
+//!    outside it is free and joined to infinity) times `[0, 2 pi)`.
 //! 2. [`depth`]: for each sample in collision (ball model, R-tree), a certified penetration
 //!    `pd` (by default the depth in the union of grown obstacle discs; `depth=pair` for the
 //!    max pair overlap that METHOD.md names); in the lifted metric `(x, y, rho theta)` the open ball of radius `pd / sqrt(2)` is
@@ -29,12 +30,12 @@ pub mod sampling;
 use crate::error::{Error, Result};
 use crate::geometry::{wrap_angle, Bounds, Pose};
 use crate::method::{
-    ComponentInfo, Location, Method, ParamReader, ParamSpec, ParamValue, Params, Prepared, Solution,
-    VolumeBounds,
+    ComponentInfo, Location, Method, ParamReader, ParamSpec, ParamValue, Params, Prepared,
+    Solution, VolumeBounds,
 };
 use crate::scene::Scene;
-use depth::{Depth, Penetration};
 use complex::{Complex, ComplexOptions, LiftedBox, LiftedLocation, LiftedPoints, Seam};
+use depth::{Depth, Penetration};
 use rayon::prelude::*;
 use sampling::{sample_box, Sampler};
 use std::collections::BTreeMap;
@@ -48,9 +49,11 @@ pub const DEFAULT_TOLERANCE: f64 = 1e-9;
 /// Seam copy layer thickness, in mean sample spacings.
 pub const SEAM_MARGIN_SPACINGS: f64 = 2.0;
 
-/// The McCarthy-style baseline.
+/// The McCarthy-style baseline (settings come from parameters; construct with `default()`).
 #[derive(Clone, Copy, Debug, Default)]
-pub struct McCarthyMethod;
+pub struct McCarthyMethod {
+    _private: (),
+}
 
 /// Resolved settings.
 #[derive(Clone, Debug, PartialEq)]
@@ -159,17 +162,28 @@ impl McCarthyMethod {
                 "object disc {i} = {d:?} is not a finite disc of positive radius"
             )));
         }
-        if let Some((j, d)) = scene.obstacles.discs.iter().enumerate().find(|(_, d)| !finite(d)) {
+        if let Some((j, d)) = scene
+            .obstacles
+            .discs
+            .iter()
+            .enumerate()
+            .find(|(_, d)| !finite(d))
+        {
             return Err(refuse(format!(
                 "obstacle disc {j} = {d:?} is not a finite disc of positive radius"
             )));
         }
-        let mut b = scene.bounds;
+        // The ball model's obstacles only: outside their box grown by `diam` every pose is free
+        // and joined to infinity (the outside of a rectangle is connected and unbounded).
+        let mut b = Bounds::empty();
         for d in &scene.obstacles.discs {
             b.include_disc(d);
         }
         if b.is_empty() {
-            return Err(refuse("the scene has empty bounds".into()));
+            b = scene.bounds;
+        }
+        if b.is_empty() {
+            return Err(refuse("the scene has no obstacles and empty bounds".into()));
         }
         let diam = object.diam();
         let tol = tolerance * scene.scale();
@@ -208,7 +222,11 @@ impl Method for McCarthyMethod {
         Self::specs()
     }
 
-    fn prepare(&self, scene: &Scene, given: &BTreeMap<String, String>) -> Result<Box<dyn Prepared>> {
+    fn prepare(
+        &self,
+        scene: &Scene,
+        given: &BTreeMap<String, String>,
+    ) -> Result<Box<dyn Prepared>> {
         Ok(Box::new(McCarthyPrepared::new(scene, given)?))
     }
 }
@@ -221,7 +239,12 @@ impl McCarthyPrepared {
     pub fn new(scene: &Scene, given: &BTreeMap<String, String>) -> Result<McCarthyPrepared> {
         let settings = McCarthyMethod::settings(scene, given)?;
         Ok(McCarthyPrepared {
-            pen: Penetration::new(&scene.obstacles.discs, &scene.object.discs, settings.depth, settings.tol),
+            pen: Penetration::new(
+                &scene.obstacles.discs,
+                &scene.object.discs,
+                settings.depth,
+                settings.tol,
+            ),
             settings,
         })
     }
@@ -265,7 +288,10 @@ impl McCarthyPrepared {
                 None => (false, 0.0),
             }
         };
-        let hits: Vec<(bool, f64)> = poses.par_iter().map(|p| radius_at(p[0], p[1], p[2])).collect();
+        let hits: Vec<(bool, f64)> = poses
+            .par_iter()
+            .map(|p| radius_at(p[0], p[1], p[2]))
+            .collect();
         let corner_radii: [f64; 8] = bx
             .corners()
             .map(|c| radius_at(c[0], c[1], c[2] / s.rho_lift).1);
@@ -274,7 +300,10 @@ impl McCarthyPrepared {
         let collision_ms = ms(t1);
 
         let t2 = Instant::now();
-        let lifted: Vec<[f64; 3]> = poses.iter().map(|p| [p[0], p[1], p[2] * s.rho_lift]).collect();
+        let lifted: Vec<[f64; 3]> = poses
+            .iter()
+            .map(|p| [p[0], p[1], p[2] * s.rho_lift])
+            .collect();
         let lp = LiftedPoints::with_seam_copies(
             lifted,
             hits.iter().map(|h| h.1).collect(),

@@ -34,13 +34,25 @@ fn radical_inverse(mut i: u64, base: u64) -> f64 {
 }
 
 /// `n` points of the box `[lo, hi)`, deterministic in `seed`.
-pub fn sample_box(sampler: Sampler, n: usize, seed: u64, lo: [f64; 3], hi: [f64; 3]) -> Vec<[f64; 3]> {
+pub fn sample_box(
+    sampler: Sampler,
+    n: usize,
+    seed: u64,
+    lo: [f64; 3],
+    hi: [f64; 3],
+) -> Vec<[f64; 3]> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let span: [f64; 3] = std::array::from_fn(|k| hi[k] - lo[k]);
     let place = |u: [f64; 3]| -> [f64; 3] { std::array::from_fn(|k| lo[k] + u[k] * span[k]) };
     match sampler {
         Sampler::Uniform => (0..n)
-            .map(|_| place([rng.random::<f64>(), rng.random::<f64>(), rng.random::<f64>()]))
+            .map(|_| {
+                place([
+                    rng.random::<f64>(),
+                    rng.random::<f64>(),
+                    rng.random::<f64>(),
+                ])
+            })
             .collect(),
         Sampler::Halton => {
             let shift: [f64; 3] = std::array::from_fn(|_| rng.random::<f64>());
@@ -79,7 +91,9 @@ mod tests {
         for s in [Sampler::Uniform, Sampler::Halton] {
             let a = sample_box(s, 500, 1, lo, hi);
             assert_eq!(a.len(), 500);
-            assert!(a.iter().all(|p| (0..3).all(|k| p[k] >= lo[k] && p[k] < hi[k])));
+            assert!(a
+                .iter()
+                .all(|p| (0..3).all(|k| p[k] >= lo[k] && p[k] < hi[k])));
             assert_eq!(a, sample_box(s, 500, 1, lo, hi));
             assert_ne!(a, sample_box(s, 500, 2, lo, hi));
         }
@@ -90,9 +104,14 @@ mod tests {
         let a = sample_box(Sampler::Halton, 800, 0, [0.0; 3], [1.0; 3]);
         let mut counts = [0usize; 8];
         for p in &a {
-            let o = (p[0] >= 0.5) as usize | ((p[1] >= 0.5) as usize) << 1 | ((p[2] >= 0.5) as usize) << 2;
+            let o = (p[0] >= 0.5) as usize
+                | ((p[1] >= 0.5) as usize) << 1
+                | ((p[2] >= 0.5) as usize) << 2;
             counts[o] += 1;
         }
-        assert!(counts.iter().all(|&c| (90..=110).contains(&c)), "{counts:?}");
+        assert!(
+            counts.iter().all(|&c| (90..=110).contains(&c)),
+            "{counts:?}"
+        );
     }
 }

@@ -24,7 +24,7 @@
 //! passages are gaps of width `g12`, `g23`, `g34` (defaults 6.15, 3, 3) centred at `y = 25`.
 //! The exit `g34` lies between two door posts (explicit discs of radius `min(14.4, R)` centred
 //! on the outer wall's mid-line, where the two wall pieces end). The whole layout is shifted
-//! by [`ORIGIN`] (a workaround for a rounding problem of the cover, see there).
+//! by [`ORIGIN`].
 //!
 //! **Designed truth (polygons): four mutually disconnected regions.** Every gap is at most
 //! `0.9 t` (checked), and every wall is at least `15 >= t` thick. The bar contains a disc of
@@ -73,10 +73,9 @@ const Y_PASS: f64 = 0.5 * ROOM;
 /// pieces' end faces (see [`ORIGIN`]); their radius follows `R` so that the ball model keeps
 /// (nearly) equal radii, which the slice method's unweighted Delaunay needs to stay tight.
 const POST_FRAC: f64 = 0.45;
-/// Where the layout's origin (the lower-left corner of room 1) is placed. Chosen so that the
-/// cover's boundary samples on the walls' long faces are not lost to floating-point rounding
-/// for R = 15, 10, 4 (cover.rs places them at exactly its clearance and then requires at
-/// least the clearance, which fails by one ulp for about half of the coordinates).
+/// Where the layout's origin (the lower-left corner of room 1) is placed. It was chosen when
+/// the cover lost boundary samples to rounding (fixed since, see the cover regression tests);
+/// it is kept so that the probes and the published coordinates of this family stay put.
 const ORIGIN: (f64, f64) = (-80.0, 0.0);
 /// Largest accepted gap, as a fraction of the bar's thickness.
 const MAX_GAP_FRAC: f64 = 0.9;
