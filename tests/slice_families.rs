@@ -38,7 +38,7 @@ fn never_contradicts_designed_truth() {
                 if let Some(reg) = &p.region {
                     if let Some(r) = scene.truth.region(reg) {
                         assert!(
-                            !(p.verdict == CageVerdict::Caged && !r.bounded),
+                            p.verdict != CageVerdict::Caged || r.bounded,
                             "{} {mode}: probe {} of unbounded region {reg} called caged",
                             fam.name(),
                             p.name
