@@ -237,7 +237,10 @@ mod tests {
         for i in 0..=30 {
             for j in 0..=30 {
                 let p = P2::new(10.0 + i as f64 * 1.0, 10.0 + j as f64 * 1.0);
-                let covered = c.discs.iter().any(|d| (d.center() - p).norm() <= d.r + 1e-9);
+                let covered = c
+                    .discs
+                    .iter()
+                    .any(|d| (d.center() - p).norm() <= d.r + 1e-9);
                 assert!(covered, "{p:?} not covered");
             }
         }

@@ -13,7 +13,11 @@ pub struct FieldProblem {
 }
 
 impl FieldProblem {
-    pub fn new(field: impl Into<String>, value: impl fmt::Display, message: impl Into<String>) -> Self {
+    pub fn new(
+        field: impl Into<String>,
+        value: impl fmt::Display,
+        message: impl Into<String>,
+    ) -> Self {
         FieldProblem {
             field: field.into(),
             value: value.to_string(),
@@ -24,7 +28,11 @@ impl FieldProblem {
 
 impl fmt::Display for FieldProblem {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "field `{}` = {}: {}", self.field, self.value, self.message)
+        write!(
+            f,
+            "field `{}` = {}: {}",
+            self.field, self.value, self.message
+        )
     }
 }
 

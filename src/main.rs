@@ -142,7 +142,13 @@ enum Command {
         scene: String,
         #[arg(long, allow_hyphen_values = true, value_name = "X,Y,THETA")]
         from: String,
-        #[arg(long, allow_hyphen_values = true, value_name = "X,Y,THETA", conflicts_with = "escape", required_unless_present = "escape")]
+        #[arg(
+            long,
+            allow_hyphen_values = true,
+            value_name = "X,Y,THETA",
+            conflicts_with = "escape",
+            required_unless_present = "escape"
+        )]
         to: Option<String>,
         /// Search an escape to infinity instead of a path to --to.
         #[arg(long)]
@@ -167,7 +173,13 @@ enum Command {
     /// Ask one question: are two configurations disconnected, or is one caged?
     Query {
         scene: String,
-        #[arg(long, allow_hyphen_values = true, value_name = "X,Y,THETA", requires = "to", conflicts_with = "caged")]
+        #[arg(
+            long,
+            allow_hyphen_values = true,
+            value_name = "X,Y,THETA",
+            requires = "to",
+            conflicts_with = "caged"
+        )]
         from: Option<String>,
         #[arg(long, allow_hyphen_values = true, value_name = "X,Y,THETA")]
         to: Option<String>,
@@ -290,7 +302,8 @@ fn run(cli: Cli, out: &mut String) -> Result<i32> {
                     if !t.is_finite() {
                         bail!("--theta {t}: must be a finite number");
                     }
-                    let sol = cagebench::slice::build_slice_solution(&s, &margs.given()?, margs.threads)?;
+                    let sol =
+                        cagebench::slice::build_slice_solution(&s, &margs.given()?, margs.threads)?;
                     cagebench::render::render_slice(&s, &sol.slice_view(t))
                 }
             };
@@ -328,14 +341,20 @@ fn run(cli: Cli, out: &mut String) -> Result<i32> {
                 }
                 return print_json(out, &v);
             }
-            outln!(out, 
+            outln!(
+                out,
                 "{} on {}: {} components among the probes, {:.2} ms (build {:.2} ms)",
-                r.method, r.scene, r.components_found, r.timing_ms["total"], r.timing_ms["build"]
+                r.method,
+                r.scene,
+                r.components_found,
+                r.timing_ms["total"],
+                r.timing_ms["build"]
             );
             let p: Vec<String> = r.params.iter().map(|(k, v)| format!("{k}={v}")).collect();
             outln!(out, "  params: {}", p.join(", "));
             for p in &r.probes {
-                outln!(out, 
+                outln!(
+                    out,
                     "  probe {:<12} region {:<8} {:<12} component {}",
                     p.name,
                     p.region.as_deref().unwrap_or("-"),
@@ -344,13 +363,18 @@ fn run(cli: Cli, out: &mut String) -> Result<i32> {
                 );
             }
             for c in &r.components {
-                outln!(out, 
+                outln!(
+                    out,
                     "  component {:<6} {:<9} probes {:?} volume [{}, {}]",
                     c.id,
                     if c.bounded { "bounded" } else { "unbounded" },
                     c.probes,
-                    c.volume_lower.map(|v| format!("{v:.1}")).unwrap_or("-".into()),
-                    c.volume_upper.map(|v| format!("{v:.1}")).unwrap_or("-".into()),
+                    c.volume_lower
+                        .map(|v| format!("{v:.1}"))
+                        .unwrap_or("-".into()),
+                    c.volume_upper
+                        .map(|v| format!("{v:.1}"))
+                        .unwrap_or("-".into()),
                 );
             }
             if let Some((table, sc)) = &scored {
@@ -409,9 +433,16 @@ fn run(cli: Cli, out: &mut String) -> Result<i32> {
                     if escape { "escape" } else { "path" },
                     geometry,
                     result.path.len(),
-                    if result.is_witness() { "checked" } else { "NOT a witness" }
+                    if result.is_witness() {
+                        "checked"
+                    } else {
+                        "NOT a witness"
+                    }
                 );
-                write_file(path, &cagebench::render::render_path(&s, &result.poses(), &title))?;
+                write_file(
+                    path,
+                    &cagebench::render::render_path(&s, &result.poses(), &title),
+                )?;
                 eprintln!("wrote {path}");
             }
             if json {
@@ -425,7 +456,11 @@ fn run(cli: Cli, out: &mut String) -> Result<i32> {
                 result.path.len(),
                 result.iterations,
                 result.time_ms,
-                result.failure.as_ref().map(|f| format!(" ({f})")).unwrap_or_default()
+                result
+                    .failure
+                    .as_ref()
+                    .map(|f| format!(" ({f})"))
+                    .unwrap_or_default()
             );
         }
         Command::Query {
@@ -491,7 +526,10 @@ fn component_of(l: cagebench::method::Location) -> Option<usize> {
 
 fn flush(out: &str) {
     let mut stdout = std::io::stdout().lock();
-    if let Err(e) = stdout.write_all(out.as_bytes()).and_then(|_| stdout.flush()) {
+    if let Err(e) = stdout
+        .write_all(out.as_bytes())
+        .and_then(|_| stdout.flush())
+    {
         if e.kind() != std::io::ErrorKind::BrokenPipe {
             eprintln!("error: cannot write to stdout: {e}");
             std::process::exit(2);

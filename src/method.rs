@@ -128,7 +128,12 @@ impl<'a> ParamReader<'a> {
         }
     }
     /// An error for a value that parsed but does not fit the scene or other parameters.
-    pub fn reject(&self, key: &str, value: impl std::fmt::Display, reason: impl Into<String>) -> Error {
+    pub fn reject(
+        &self,
+        key: &str,
+        value: impl std::fmt::Display,
+        reason: impl Into<String>,
+    ) -> Error {
         self.bad(key, &value.to_string(), reason)
     }
 }
@@ -185,7 +190,8 @@ pub trait Method: Send + Sync {
     fn description(&self) -> &'static str;
     fn parameters(&self) -> Vec<ParamSpec>;
     /// Untimed preparation. `given` holds the user's `--set KEY=VALUE` pairs.
-    fn prepare(&self, scene: &Scene, given: &BTreeMap<String, String>) -> Result<Box<dyn Prepared>>;
+    fn prepare(&self, scene: &Scene, given: &BTreeMap<String, String>)
+        -> Result<Box<dyn Prepared>>;
 }
 
 /// Verdict for "are c1 and c2 path-connected?".
@@ -279,6 +285,9 @@ mod tests {
             given: &given,
         };
         let e = r.f64("eps_frac").unwrap_err().to_string();
-        assert!(e.contains("eps_frac") && e.contains("abc") && e.contains("slice"), "{e}");
+        assert!(
+            e.contains("eps_frac") && e.contains("abc") && e.contains("slice"),
+            "{e}"
+        );
     }
 }

@@ -245,7 +245,12 @@ pub fn render_slice(scene: &Scene, view: &crate::slice::SliceView) -> String {
             || crate::geometry::wrap_angle(theta - view.lo) <= view.hi - view.lo;
         let d = Disc::new(p.pose.x, p.pose.y, mark);
         svg.circle(&d, if inside { "black" } else { "white" }, "black", 1.0);
-        svg.text(&P2::new(p.pose.x + mark * 1.5, p.pose.y + mark * 1.5), &p.name, "black", 11.0);
+        svg.text(
+            &P2::new(p.pose.x + mark * 1.5, p.pose.y + mark * 1.5),
+            &p.name,
+            "black",
+            11.0,
+        );
     }
     svg.caption(&format!(
         "{}: slice {} (theta in [{:.4}, {:.4}], core at {:.4}, shrink {:.4}); {} discs, {} free triangles, {} bounded components",
@@ -273,7 +278,11 @@ pub fn render_path(scene: &Scene, path: &[Pose], title: &str) -> String {
     draw_obstacles(&mut svg, scene);
     let shown = 12usize.min(path.len());
     for k in 0..shown {
-        let i = if shown <= 1 { 0 } else { k * (path.len() - 1) / (shown - 1) };
+        let i = if shown <= 1 {
+            0
+        } else {
+            k * (path.len() - 1) / (shown - 1)
+        };
         draw_object(&mut svg, scene, &path[i], PALETTE[2]);
     }
     let pts: Vec<P2> = path.iter().map(|p| P2::new(p.x, p.y)).collect();

@@ -12,7 +12,11 @@ use std::time::Instant;
 
 /// Every registered method.
 pub fn methods() -> Vec<Box<dyn Method>> {
-    vec![Box::new(crate::slice::SliceMethod), Box::new(crate::baselines::cells::CellMethod::default()), Box::new(crate::baselines::mccarthy::McCarthyMethod::default())]
+    vec![
+        Box::new(crate::slice::SliceMethod),
+        Box::new(crate::baselines::cells::CellMethod::default()),
+        Box::new(crate::baselines::mccarthy::McCarthyMethod::default()),
+    ]
 }
 
 /// The method with this name.
@@ -121,7 +125,11 @@ pub fn solve(
     let build_ms = ms(t1);
 
     let t2 = Instant::now();
-    let locations: Vec<Location> = scene.probes.iter().map(|p| solution.locate(&p.pose)).collect();
+    let locations: Vec<Location> = scene
+        .probes
+        .iter()
+        .map(|p| solution.locate(&p.pose))
+        .collect();
     let probes: Vec<ProbeReport> = scene
         .probes
         .iter()

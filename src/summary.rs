@@ -86,7 +86,11 @@ impl SceneSummary {
         let mut s = String::new();
         s.push_str(&format!("scene {}\n", self.scene));
         if !self.params.is_empty() {
-            let p: Vec<String> = self.params.iter().map(|(k, v)| format!("{k}={v}")).collect();
+            let p: Vec<String> = self
+                .params
+                .iter()
+                .map(|(k, v)| format!("{k}={v}"))
+                .collect();
             s.push_str(&format!("  parameters: {}\n", p.join(", ")));
         }
         let [a, b, c, d] = self.bounds;

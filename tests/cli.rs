@@ -67,7 +67,10 @@ fn malformed_file_fails_cleanly_naming_the_field() {
     let (code, out, err) = run(&["show", &path]);
     assert_ne!(code, 0);
     assert!(out.is_empty());
-    assert!(err.contains("cover.object_radius") && err.contains("-1"), "{err}");
+    assert!(
+        err.contains("cover.object_radius") && err.contains("-1"),
+        "{err}"
+    );
     assert!(err.contains(&path), "{err}");
     assert!(!err.contains("panicked"), "{err}");
 }
@@ -80,7 +83,10 @@ fn unparsable_file_and_missing_file_fail_cleanly() {
     assert!(err.contains(&path) && !err.contains("panicked"), "{err}");
     let (code, _, err) = run(&["show", "no/such/scene.toml"]);
     assert_ne!(code, 0);
-    assert!(err.contains("no/such/scene.toml") && !err.contains("panicked"), "{err}");
+    assert!(
+        err.contains("no/such/scene.toml") && !err.contains("panicked"),
+        "{err}"
+    );
 }
 
 #[test]

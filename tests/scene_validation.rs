@@ -66,7 +66,11 @@ fn empty_object_is_rejected() {
         "discs = [[-2, 0, 1], [0, 0, 1], [2, 0, 1]]\npolygon = [[-3.5, -1.5], [3.5, -1.5], [3.5, 1.5], [-3.5, 1.5]]",
         "",
     ));
-    assert!(p.iter().any(|m| m.contains("`object`") && m.contains("empty")), "{p:?}");
+    assert!(
+        p.iter()
+            .any(|m| m.contains("`object`") && m.contains("empty")),
+        "{p:?}"
+    );
 }
 
 #[test]
@@ -99,8 +103,9 @@ fn degenerate_polygon_is_named() {
 fn nonpositive_and_nan_numbers_are_named_with_value() {
     let p = problems(&with("obstacle_radius = 2.0", "obstacle_radius = -2.0"));
     assert!(
-        p.iter()
-            .any(|m| m.contains("cover.obstacle_radius") && m.contains("-2") && m.contains("positive")),
+        p.iter().any(|m| m.contains("cover.obstacle_radius")
+            && m.contains("-2")
+            && m.contains("positive")),
         "{p:?}"
     );
     let p = problems(&with("[60, 30, 3.0]", "[60, 30, nan]"));
@@ -110,7 +115,11 @@ fn nonpositive_and_nan_numbers_are_named_with_value() {
         "{p:?}"
     );
     let p = problems(&with("x = 50.0", "x = inf"));
-    assert!(p.iter().any(|m| m.contains("probe[0].x") && m.contains("inf")), "{p:?}");
+    assert!(
+        p.iter()
+            .any(|m| m.contains("probe[0].x") && m.contains("inf")),
+        "{p:?}"
+    );
 }
 
 #[test]
@@ -126,9 +135,18 @@ fn probe_outside_bounds_is_named() {
 #[test]
 fn unknown_keys_are_named() {
     let p = problems(&with("[cover]", "colour = 3\n[cover]"));
-    assert!(p.iter().any(|m| m.contains("unknown field `colour`")), "{p:?}");
-    let p = problems(&with("object_radius = 1.0", "object_radius = 1.0\nradius = 2"));
-    assert!(p.iter().any(|m| m.contains("unknown field `radius`")), "{p:?}");
+    assert!(
+        p.iter().any(|m| m.contains("unknown field `colour`")),
+        "{p:?}"
+    );
+    let p = problems(&with(
+        "object_radius = 1.0",
+        "object_radius = 1.0\nradius = 2",
+    ));
+    assert!(
+        p.iter().any(|m| m.contains("unknown field `radius`")),
+        "{p:?}"
+    );
 }
 
 #[test]
@@ -138,15 +156,17 @@ fn cover_radius_too_large_is_named() {
         .replace("obstacle_radius = 2.0", "obstacle_radius = 6.0");
     let p = problems(&text);
     assert!(
-        p.iter()
-            .any(|m| m.contains("cover.obstacle_radius") && m.contains("6") && m.contains("too large")),
+        p.iter().any(|m| m.contains("cover.obstacle_radius")
+            && m.contains("6")
+            && m.contains("too large")),
         "{p:?}"
     );
 }
 
 #[test]
 fn every_problem_is_reported_at_once() {
-    let text = with("obstacle_radius = 2.0", "obstacle_radius = 0.0").replace("x = 50.0", "x = -5.0");
+    let text =
+        with("obstacle_radius = 2.0", "obstacle_radius = 0.0").replace("x = 50.0", "x = -5.0");
     let p = problems(&text);
     assert!(p.len() >= 2, "{p:?}");
 }

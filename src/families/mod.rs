@@ -134,7 +134,10 @@ pub fn parse_spec(spec: &str) -> Result<(String, BTreeMap<String, String>)> {
             value: String::new(),
             reason: "expected key=value".to_string(),
         })?;
-        if given.insert(k.trim().to_string(), v.trim().to_string()).is_some() {
+        if given
+            .insert(k.trim().to_string(), v.trim().to_string())
+            .is_some()
+        {
             return Err(Error::BadParameter {
                 spec: spec.to_string(),
                 key: k.trim().to_string(),
@@ -162,7 +165,10 @@ pub fn build_family(spec: &str) -> Result<Scene> {
                 spec: spec.to_string(),
                 key: k,
                 value: v,
-                reason: format!("unknown key for family `{name}` (known: {})", keys.join(", ")),
+                reason: format!(
+                    "unknown key for family `{name}` (known: {})",
+                    keys.join(", ")
+                ),
             });
         }
         values.insert(k, v);

@@ -90,11 +90,15 @@ mod tests {
     fn encloses_random_points_and_is_small() {
         let mut s = 12345u64;
         let mut rnd = || {
-            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             ((s >> 11) as f64) / ((1u64 << 53) as f64)
         };
         for _ in 0..50 {
-            let pts: Vec<P2> = (0..30).map(|_| P2::new(rnd() * 10.0, rnd() * 4.0)).collect();
+            let pts: Vec<P2> = (0..30)
+                .map(|_| P2::new(rnd() * 10.0, rnd() * 4.0))
+                .collect();
             let (c, r) = smallest_enclosing_circle(&pts);
             for p in &pts {
                 assert!((p - c).norm() <= r + 1e-12);

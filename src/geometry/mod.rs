@@ -128,7 +128,12 @@ impl Bounds {
         }
     }
     pub fn empty() -> Self {
-        Bounds::new(f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY)
+        Bounds::new(
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+        )
     }
     pub fn is_empty(&self) -> bool {
         !(self.xmin <= self.xmax && self.ymin <= self.ymax)
@@ -146,7 +151,12 @@ impl Bounds {
         self.ymax = self.ymax.max(d.y + d.r);
     }
     pub fn grown(&self, by: f64) -> Bounds {
-        Bounds::new(self.xmin - by, self.ymin - by, self.xmax + by, self.ymax + by)
+        Bounds::new(
+            self.xmin - by,
+            self.ymin - by,
+            self.xmax + by,
+            self.ymax + by,
+        )
     }
     pub fn contains(&self, x: f64, y: f64) -> bool {
         x >= self.xmin && x <= self.xmax && y >= self.ymin && y <= self.ymax

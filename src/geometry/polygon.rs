@@ -36,7 +36,10 @@ impl std::fmt::Display for PolygonProblem {
             }
             PolygonProblem::ZeroArea => write!(f, "the polygon has zero area (degenerate)"),
             PolygonProblem::SelfIntersection { edge_a, edge_b } => {
-                write!(f, "edges {edge_a} and {edge_b} intersect: the polygon is not simple")
+                write!(
+                    f,
+                    "edges {edge_a} and {edge_b} intersect: the polygon is not simple"
+                )
             }
         }
     }

@@ -537,12 +537,13 @@ fn prepare_folder(
     Ok((finished, Some(old)))
 }
 
-/// Progress on stderr: a bar on a terminal, plain lines otherwise.
+/// Progress on stderr: an indicatif bar on a terminal, plain lines otherwise.
 struct Progress {
     mode: ProgressMode,
     total: usize,
     done: usize,
     start: Instant,
+    bar: Option<indicatif::ProgressBar>,
 }
 
 fn human(secs: f64) -> String {
@@ -566,59 +567,56 @@ impl Progress {
             ProgressMode::Auto => ProgressMode::Lines,
             m => m,
         };
+        let bar = (mode == ProgressMode::Bar).then(|| {
+            let b = indicatif::ProgressBar::new(total as u64);
+            if let Ok(style) = indicatif::ProgressStyle::with_template(
+                "[{bar:30}] {pos}/{len} cases  {elapsed} elapsed  ETA {eta}  {msg}",
+            ) {
+                b.set_style(style.progress_chars("#>-"));
+            }
+            b
+        });
         Progress {
             mode,
             total,
             done: 0,
             start: Instant::now(),
+            bar,
         }
     }
 
     fn tick(&mut self, id: &str, failed: bool) {
         self.done += 1;
-        let el = self.start.elapsed().as_secs_f64();
-        let eta = if self.done > 0 {
-            el / self.done as f64 * (self.total - self.done.min(self.total)) as f64
-        } else {
-            0.0
-        };
-        let mut e = std::io::stderr().lock();
-        match self.mode {
-            ProgressMode::Bar => {
-                let width = 30;
-                let filled = (self.done * width).checked_div(self.total).unwrap_or(width);
-                let bar: String = (0..width)
-                    .map(|i| if i < filled { '#' } else { '-' })
-                    .collect();
-                let short: String = id.chars().take(48).collect();
-                let _ = write!(
-                    e,
-                    "\r\x1b[2K[{bar}] {}/{} cases  {} elapsed  ETA {}  {short}",
-                    self.done,
-                    self.total,
-                    human(el),
-                    human(eta)
-                );
-                let _ = e.flush();
-            }
-            ProgressMode::Lines => {
-                let _ = writeln!(
-                    e,
-                    "case {}/{} {} {id} ({} elapsed, ETA {})",
-                    self.done,
-                    self.total,
-                    if failed { "FAILED" } else { "done" },
-                    human(el),
-                    human(eta)
-                );
-            }
-            _ => {}
+        if let Some(b) = &self.bar {
+            let short: String = id.chars().take(48).collect();
+            b.set_message(if failed {
+                format!("FAILED {short}")
+            } else {
+                short
+            });
+            b.inc(1);
+            return;
         }
+        if self.mode != ProgressMode::Lines {
+            return;
+        }
+        let el = self.start.elapsed().as_secs_f64();
+        let eta = el / self.done as f64 * (self.total - self.done.min(self.total)) as f64;
+        let mut e = std::io::stderr().lock();
+        let _ = writeln!(
+            e,
+            "case {}/{} {} {id} ({} elapsed, ETA {})",
+            self.done,
+            self.total,
+            if failed { "FAILED" } else { "done" },
+            human(el),
+            human(eta)
+        );
     }
 
     fn finish(&self) {
-        if self.mode == ProgressMode::Bar {
-            let _ = writeln!(std::io::stderr());
+        if let Some(b) = &self.bar {
+            b.finish();
         }
     }
 }

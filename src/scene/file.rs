@@ -218,7 +218,11 @@ impl SceneFile {
         for (i, p) in self.probe.iter().enumerate() {
             let f = format!("probe[{i}]");
             if p.name.is_empty() {
-                out.push(FieldProblem::new(format!("{f}.name"), "\"\"", "must not be empty"));
+                out.push(FieldProblem::new(
+                    format!("{f}.name"),
+                    "\"\"",
+                    "must not be empty",
+                ));
             } else if !names.insert(p.name.clone()) {
                 out.push(FieldProblem::new(
                     format!("{f}.name"),
@@ -229,7 +233,10 @@ impl SceneFile {
             check_finite(&mut out, &format!("{f}.x"), p.x);
             check_finite(&mut out, &format!("{f}.y"), p.y);
             check_finite(&mut out, &format!("{f}.theta"), p.theta);
-            if p.x.is_finite() && p.y.is_finite() && !Bounds::new(xmin, ymin, xmax, ymax).contains(p.x, p.y) {
+            if p.x.is_finite()
+                && p.y.is_finite()
+                && !Bounds::new(xmin, ymin, xmax, ymax).contains(p.x, p.y)
+            {
                 out.push(FieldProblem::new(
                     f.clone(),
                     format!("({}, {})", p.x, p.y),
@@ -302,7 +309,11 @@ impl SceneFile {
         let object = Object::from_input(
             to_discs(&object_discs),
             object_polygon.clone(),
-            if object_discs.is_empty() { Some(small_r) } else { None },
+            if object_discs.is_empty() {
+                Some(small_r)
+            } else {
+                None
+            },
             self.object.reference,
         );
         if object.discs.is_empty() {

@@ -96,7 +96,12 @@ impl Object {
         let poly = self
             .polygon
             .as_ref()
-            .map(|p| p.vertices().iter().map(|v| v.coords.norm()).fold(0.0, f64::max))
+            .map(|p| {
+                p.vertices()
+                    .iter()
+                    .map(|v| v.coords.norm())
+                    .fold(0.0, f64::max)
+            })
             .unwrap_or(0.0);
         discs.max(poly)
     }
@@ -108,10 +113,7 @@ impl Object {
 
     /// The smallest object disc radius `r`.
     pub fn min_radius(&self) -> f64 {
-        self.discs
-            .iter()
-            .map(|d| d.r)
-            .fold(f64::INFINITY, f64::min)
+        self.discs.iter().map(|d| d.r).fold(f64::INFINITY, f64::min)
     }
 
     /// Object discs placed at a pose, in the workspace.
@@ -312,7 +314,10 @@ pub struct Scene {
 impl Scene {
     /// A length scale for tolerances: the diagonal of the bounds grown by the object radius.
     pub fn scale(&self) -> f64 {
-        self.bounds.grown(self.object.radius()).diagonal().max(1e-300)
+        self.bounds
+            .grown(self.object.radius())
+            .diagonal()
+            .max(1e-300)
     }
 
     /// The scene's geometric tolerance, `1e-9` times its scale (METHOD.md section 0).
