@@ -14,6 +14,7 @@ pub mod error;
 pub mod families;
 pub mod geometry;
 pub mod harness;
+pub mod interop;
 pub mod method;
 pub mod render;
 pub mod scene;

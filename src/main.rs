@@ -281,10 +281,25 @@ fn run(cli: Cli, out: &mut String) -> Result<i32> {
         Command::Show { scene, json } => {
             let s = load_scene(&scene)?;
             let summary = SceneSummary::of(&s);
+            let solution = ompl_solution_report(&scene)?;
             if json {
-                return print_json(out, &summary);
+                let mut v = serde_json::to_value(&summary)?;
+                if let Some(rep) = &solution {
+                    v["ompl_solution"] = serde_json::to_value(rep)?;
+                }
+                return print_json(out, &v);
             }
             outp!(out, "{}", summary.to_text());
+            if let Some(rep) = &solution {
+                outln!(
+                    out,
+                    "  OMPL solution {}: {} poses; witness for the polygons {}, for the ball model {}",
+                    rep.file,
+                    rep.poses,
+                    rep.polygons.valid,
+                    rep.ball.valid
+                );
+            }
         }
         Command::Render {
             scene,
@@ -333,13 +348,27 @@ fn run(cli: Cli, out: &mut String) -> Result<i32> {
                 let sc = score(r, &table);
                 (table, sc)
             });
+            let solution = ompl_solution_report(&scene)?;
             if json {
                 let mut v = serde_json::to_value(r)?;
                 if let Some((table, sc)) = &scored {
                     v["truth"] = serde_json::to_value(table)?;
                     v["score"] = serde_json::to_value(sc)?;
                 }
+                if let Some(rep) = &solution {
+                    v["ompl_solution"] = serde_json::to_value(rep)?;
+                }
                 return print_json(out, &v);
+            }
+            if let Some(rep) = &solution {
+                outln!(
+                    out,
+                    "  OMPL solution {}: {} poses; witness for the polygons {}, for the ball model {}",
+                    rep.file,
+                    rep.poses,
+                    rep.polygons.valid,
+                    rep.ball.valid
+                );
             }
             outln!(
                 out,
@@ -515,6 +544,17 @@ fn run(cli: Cli, out: &mut String) -> Result<i32> {
         }
     }
     Ok(0)
+}
+
+/// For an OMPL.app problem with a `.path` beside it: that path checked as a witness.
+fn ompl_solution_report(
+    spec: &str,
+) -> Result<Option<cagebench::interop::ompl_problem::SolutionReport>> {
+    if !spec.ends_with(".cfg") {
+        return Ok(None);
+    }
+    let problem = cagebench::interop::ompl_problem::load_ompl_problem(Path::new(spec), None)?;
+    Ok(cagebench::interop::ompl_problem::check_solution(&problem))
 }
 
 fn component_of(l: cagebench::method::Location) -> Option<usize> {
