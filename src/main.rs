@@ -127,6 +127,19 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Write a scene: `.json` (the whole instance, itself a valid SCENE) or `.txt` (the plain
+    /// ball model: obstacles, object discs with G at the origin, probes).
+    Export {
+        scene: String,
+        #[arg(long)]
+        out: String,
+    },
+    /// Turn a harness result folder into an OMPL benchmark log (Planner Arena).
+    ExportLog {
+        dir: String,
+        #[arg(long)]
+        out: String,
+    },
     /// Run an experiment suite into a result folder.
     Run(cagebench::harness::cli::RunArgs),
     /// Merge shard result folders (their meta must agree).
@@ -277,6 +290,23 @@ fn run(cli: Cli, out: &mut String) -> Result<i32> {
                     outln!(out, "    {:<12} default {:<10} {}", p.key, d, p.doc);
                 }
             }
+        }
+        Command::Export { scene, out: path } => {
+            let s = load_scene(&scene)?;
+            let text = if path.ends_with(".json") {
+                cagebench::interop::export::export_json(&s)?
+            } else if path.ends_with(".txt") {
+                cagebench::interop::export::export_txt(&s)
+            } else {
+                bail!("--out {path}: expected a .json or .txt file name");
+            };
+            write_file(&path, &text)?;
+            eprintln!("wrote {path}");
+        }
+        Command::ExportLog { dir, out: path } => {
+            let text = cagebench::interop::ompl_log::export_log(Path::new(&dir))?;
+            write_file(&path, &text)?;
+            eprintln!("wrote {path}");
         }
         Command::Show { scene, json } => {
             let s = load_scene(&scene)?;

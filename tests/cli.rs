@@ -122,3 +122,28 @@ fn bad_pose_is_named() {
     assert_ne!(code, 0);
     assert!(err.contains("--caged") && err.contains("1,2"), "{err}");
 }
+
+#[test]
+fn export_json_is_a_scene_and_txt_has_the_plain_format() {
+    let (d, path) = temp_scene(SCENE);
+    let json_out = d.path().join("x.json");
+    let txt_out = d.path().join("x.txt");
+    let (code, _, err) = run(&["export", &path, "--out", json_out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let a = json(&["show", &path, "--json"]);
+    let b = json(&["show", json_out.to_str().unwrap(), "--json"]);
+    assert_eq!(a["obstacle_discs"], b["obstacle_discs"]);
+    assert_eq!(a["probes"], b["probes"]);
+    let (code, _, err) = run(&["export", &path, "--out", txt_out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let txt = std::fs::read_to_string(&txt_out).unwrap();
+    let n = a["obstacle_discs"].as_u64().unwrap();
+    assert!(txt.starts_with(&format!("obstacles {n}\n")), "{txt}");
+    assert!(
+        txt.contains("\nobject 3\n") && txt.contains("\nprobes 1\na "),
+        "{txt}"
+    );
+    let (code, _, err) = run(&["export", &path, "--out", "x.svg"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("x.svg"), "{err}");
+}

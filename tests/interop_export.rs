@@ -198,8 +198,11 @@ fn strings_with_numbers_and_escapes_survive() {
     assert_eq!(s.name, tricky);
     assert_eq!(s.probes[0].name, "-2");
     // Numbers in exponent form and negative zero keep their exact value.
-    v["obstacles"]["discs"][0][0] = serde_json::json!(-0.0);
-    let text = v.to_string().replacen("-0.0", "-0e0", 1);
+    v["probes"][0]["theta"] = serde_json::json!(-0.0);
+    let text = v.to_string();
+    assert!(text.contains("\"theta\":-0.0"));
+    let text = text.replacen("\"theta\":-0.0", "\"theta\":-0e0", 1);
+    assert!(text.contains("\"theta\":-0e0"));
     let s = load_scene_json(&text, "t.json").unwrap();
-    assert_eq!(s.obstacles.discs[0].x.to_bits(), (-0.0f64).to_bits());
+    assert_eq!(s.probes[0].pose.theta.to_bits(), (-0.0f64).to_bits());
 }

@@ -179,12 +179,15 @@ pub fn build_family(spec: &str) -> Result<Scene> {
     })
 }
 
-/// Resolves a `SCENE` argument: an OMPL.app problem (`.cfg`), a scene file (`.toml`), else a
-/// family spec.
+/// Resolves a `SCENE` argument: an OMPL.app problem (`.cfg`), an exported instance (`.json`),
+/// a scene file (`.toml`), else a family spec.
 pub fn load_scene(spec: &str) -> Result<Scene> {
     let path = std::path::Path::new(spec);
     if spec.ends_with(".cfg") {
         return crate::interop::ompl_problem::load_ompl_scene(path, None);
+    }
+    if spec.ends_with(".json") {
+        return crate::interop::export::load_scene_json_file(path);
     }
     let looks_like_file = spec.ends_with(".toml") || path.is_file();
     if looks_like_file {
