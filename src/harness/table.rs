@@ -568,7 +568,7 @@ fn methods(r: &Results) -> Table {
         .to_vec(),
         rows,
         notes: vec![
-            "Time: median total (build + queries + volumes) over the repeats. \"-\": not computed (no ground truth in this run)."
+            "Time: median total (build + queries + volumes) over the repeats. \"-\": not available (no ground truth in this run, no bounded component, or no volumes computed)."
                 .to_string(),
         ],
     }
