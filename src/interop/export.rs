@@ -28,7 +28,6 @@ use crate::scene::{
     SceneSource,
 };
 use serde::{Deserialize, Serialize};
-use std::collections::BTreeSet;
 
 /// The `format` tag of a scene JSON.
 pub const JSON_FORMAT: &str = "cagebench-scene";
@@ -403,63 +402,27 @@ pub fn load_scene_json(text: &str, file: &str) -> Result<Scene> {
     for (k, v) in oj.origin_in_input.iter().enumerate() {
         check_finite(&mut out, &format!("object.origin_in_input[{k}]"), *v);
     }
-    // Probes and truth.
-    let regions: BTreeSet<&str> = doc.truth.regions.iter().map(|r| r.name.as_str()).collect();
-    if regions.len() != doc.truth.regions.len() {
-        out.push(FieldProblem::new(
-            "truth.regions",
-            format!("[{} regions]", doc.truth.regions.len()),
-            "region names must be distinct",
-        ));
-    }
-    for (i, pair) in doc.truth.connected.iter().enumerate() {
-        for (k, n) in pair.iter().enumerate() {
-            if !regions.contains(n.as_str()) {
-                out.push(FieldProblem::new(
-                    format!("truth.connected[{i}][{k}]"),
-                    n,
-                    "no region of this name in truth.regions",
-                ));
-            }
-        }
-    }
-    let mut names = BTreeSet::new();
-    let b = Bounds::new(xmin, ymin, xmax, ymax);
-    for (i, p) in doc.probes.iter().enumerate() {
-        let f = format!("probes[{i}]");
-        if p.name.is_empty() {
-            out.push(FieldProblem::new(
-                format!("{f}.name"),
-                "\"\"",
-                "must not be empty",
-            ));
-        } else if !names.insert(p.name.as_str()) {
-            out.push(FieldProblem::new(
-                format!("{f}.name"),
-                &p.name,
-                "another probe has this name",
-            ));
-        }
-        let x_ok = check_finite(&mut out, &format!("{f}.x"), p.x);
-        let y_ok = check_finite(&mut out, &format!("{f}.y"), p.y);
-        check_finite(&mut out, &format!("{f}.theta"), p.theta);
-        if x_ok && y_ok && bounds_ok && !b.contains(p.x, p.y) {
-            out.push(FieldProblem::new(
-                f.clone(),
-                format!("({}, {})", p.x, p.y),
-                format!("probe lies outside the bounds {:?}", doc.bounds),
-            ));
-        }
-        if let Some(r) = &p.region {
-            if !regions.contains(r.as_str()) {
-                out.push(FieldProblem::new(
-                    format!("{f}.region"),
-                    r,
-                    "no region of this name in truth.regions",
-                ));
-            }
-        }
-    }
+    // Probes and truth: the same rules as scene files.
+    let probes: Vec<Probe> = doc
+        .probes
+        .iter()
+        .map(|p| Probe {
+            name: p.name.clone(),
+            pose: Pose::new(p.x, p.y, p.theta),
+            region: p.region.clone(),
+        })
+        .collect();
+    let truth = DesignedTruth {
+        regions: doc.truth.regions.clone(),
+        connected: doc.truth.connected.clone(),
+    };
+    crate::scene::check_probes_and_truth(
+        &mut out,
+        "probes",
+        &probes,
+        &truth,
+        bounds_ok.then_some(doc.bounds),
+    );
     if !out.is_empty() {
         return Err(Error::Invalid {
             file: file.to_string(),
@@ -481,7 +444,7 @@ pub fn load_scene_json(text: &str, file: &str) -> Result<Scene> {
         source: SceneSource::File {
             path: file.to_string(),
         },
-        bounds: b,
+        bounds: Bounds::new(xmin, ymin, xmax, ymax),
         obstacles: Obstacles {
             polygons: polygons.into_iter().flatten().collect(),
             explicit_discs: discs(&obstacles.explicit_discs),

@@ -150,6 +150,79 @@ fn check_polygon(out: &mut Vec<FieldProblem>, field: &str, v: &[[f64; 2]]) -> Op
     None
 }
 
+/// Checks probes (non-empty distinct names, finite poses, inside `bounds` when given, known
+/// regions) and designed truth (distinct region names, `connected` naming known regions).
+/// `probe_field` names the probe list in the input (`probe` in TOML, `probes` in JSON).
+pub(crate) fn check_probes_and_truth(
+    out: &mut Vec<FieldProblem>,
+    probe_field: &str,
+    probes: &[Probe],
+    truth: &DesignedTruth,
+    bounds: Option<[f64; 4]>,
+) {
+    let mut names = std::collections::BTreeSet::new();
+    for (i, p) in probes.iter().enumerate() {
+        let f = format!("{probe_field}[{i}]");
+        if p.name.is_empty() {
+            out.push(FieldProblem::new(
+                format!("{f}.name"),
+                "\"\"",
+                "must not be empty",
+            ));
+        } else if !names.insert(p.name.as_str()) {
+            out.push(FieldProblem::new(
+                format!("{f}.name"),
+                &p.name,
+                "another probe has this name",
+            ));
+        }
+        let (x, y) = (p.pose.x, p.pose.y);
+        check_finite(out, &format!("{f}.x"), x);
+        check_finite(out, &format!("{f}.y"), y);
+        check_finite(out, &format!("{f}.theta"), p.pose.theta);
+        if let Some(b) = bounds {
+            if x.is_finite() && y.is_finite() && !Bounds::new(b[0], b[1], b[2], b[3]).contains(x, y)
+            {
+                out.push(FieldProblem::new(
+                    f.clone(),
+                    format!("({x}, {y})"),
+                    format!("probe lies outside the bounds {b:?}"),
+                ));
+            }
+        }
+        if let Some(r) = &p.region {
+            if !truth.regions.iter().any(|x| &x.name == r) {
+                out.push(FieldProblem::new(
+                    format!("{f}.region"),
+                    r,
+                    "no region of this name in truth.regions",
+                ));
+            }
+        }
+    }
+    let mut region_names = std::collections::BTreeSet::new();
+    for (i, r) in truth.regions.iter().enumerate() {
+        if !region_names.insert(r.name.as_str()) {
+            out.push(FieldProblem::new(
+                format!("truth.regions[{i}].name"),
+                &r.name,
+                "another region has this name",
+            ));
+        }
+    }
+    for (i, pair) in truth.connected.iter().enumerate() {
+        for (k, n) in pair.iter().enumerate() {
+            if !region_names.contains(n.as_str()) {
+                out.push(FieldProblem::new(
+                    format!("truth.connected[{i}][{k}]"),
+                    n,
+                    "no region of this name in truth.regions",
+                ));
+            }
+        }
+    }
+}
+
 fn to_discs(v: &[[f64; 3]]) -> Vec<Disc> {
     v.iter().map(|d| Disc::new(d[0], d[1], d[2])).collect()
 }
@@ -214,66 +287,27 @@ impl SceneFile {
                 "the object is empty: give `discs` or `polygon`",
             ));
         }
-        let mut names = std::collections::BTreeSet::new();
-        for (i, p) in self.probe.iter().enumerate() {
-            let f = format!("probe[{i}]");
-            if p.name.is_empty() {
-                out.push(FieldProblem::new(
-                    format!("{f}.name"),
-                    "\"\"",
-                    "must not be empty",
-                ));
-            } else if !names.insert(p.name.clone()) {
-                out.push(FieldProblem::new(
-                    format!("{f}.name"),
-                    &p.name,
-                    "another probe has this name",
-                ));
-            }
-            check_finite(&mut out, &format!("{f}.x"), p.x);
-            check_finite(&mut out, &format!("{f}.y"), p.y);
-            check_finite(&mut out, &format!("{f}.theta"), p.theta);
-            if p.x.is_finite()
-                && p.y.is_finite()
-                && !Bounds::new(xmin, ymin, xmax, ymax).contains(p.x, p.y)
-            {
-                out.push(FieldProblem::new(
-                    f.clone(),
-                    format!("({}, {})", p.x, p.y),
-                    format!("probe lies outside the bounds {:?}", self.bounds),
-                ));
-            }
-            if let Some(r) = &p.region {
-                if !self.truth.regions.iter().any(|x| &x.name == r) {
-                    out.push(FieldProblem::new(
-                        format!("{f}.region"),
-                        r,
-                        "no region of this name in truth.regions",
-                    ));
-                }
-            }
-        }
-        let mut region_names = std::collections::BTreeSet::new();
-        for (i, r) in self.truth.regions.iter().enumerate() {
-            if !region_names.insert(r.name.clone()) {
-                out.push(FieldProblem::new(
-                    format!("truth.regions[{i}].name"),
-                    &r.name,
-                    "another region has this name",
-                ));
-            }
-        }
-        for (i, pair) in self.truth.connected.iter().enumerate() {
-            for (k, n) in pair.iter().enumerate() {
-                if !region_names.contains(n) {
-                    out.push(FieldProblem::new(
-                        format!("truth.connected[{i}][{k}]"),
-                        n,
-                        "no region of this name in truth.regions",
-                    ));
-                }
-            }
-        }
+        let probes: Vec<Probe> = self
+            .probe
+            .iter()
+            .map(|p| Probe {
+                name: p.name.clone(),
+                pose: Pose::new(p.x, p.y, p.theta),
+                region: p.region.clone(),
+            })
+            .collect();
+        let truth = DesignedTruth {
+            regions: self.truth.regions.clone(),
+            connected: self.truth.connected.clone(),
+        };
+        let finite_bounds = self.bounds.iter().all(|v| v.is_finite());
+        check_probes_and_truth(
+            &mut out,
+            "probe",
+            &probes,
+            &truth,
+            finite_bounds.then_some(self.bounds),
+        );
         if !out.is_empty() {
             return Err(Error::Invalid {
                 file: file.to_string(),

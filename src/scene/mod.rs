@@ -6,6 +6,7 @@
 
 mod file;
 
+pub(crate) use file::check_probes_and_truth;
 pub use file::{load_scene_file, parse_scene_toml, SceneFile};
 
 use crate::cover::{inner_cover, CoverParameters};
