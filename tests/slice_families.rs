@@ -81,6 +81,7 @@ fn paper_scene_passes_the_checker() {
     let mut problems = check::check_graph(&sol);
     for k in (0..sol.slice_count()).step_by(7) {
         problems.extend(check::check_cells(&sol.slice_cells(k).unwrap(), 12));
+        problems.extend(check::check_holes(&sol, k));
     }
     problems.extend(check::check_collisions(
         &sol,

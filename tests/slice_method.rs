@@ -69,6 +69,7 @@ fn check_all(sol: &SliceSolution, s: &Scene) {
                 .into_iter()
                 .map(|p| format!("slice {k}: {p}")),
         );
+        problems.extend(check::check_holes(sol, k));
     }
     problems.extend(check::check_graph(sol));
     let b = s.bounds.to_array();
@@ -172,8 +173,10 @@ fn duplicate_centres_keep_the_largest_disc() {
     let object = bar(5, 1.0, 2.0);
     let a = scene("ring", base, object.clone(), vec![]);
     let b = scene("ring-doubled", doubled, object, vec![]);
-    let sa = build_slice_solution(&a, &BTreeMap::new(), 1).unwrap();
-    let sb = build_slice_solution(&b, &BTreeMap::new(), 1).unwrap();
+    // Unpruned: the doubled scene has unequal radii, which changes the default pruning.
+    let none = params(&[("prune", "none")]);
+    let sa = build_slice_solution(&a, &none, 1).unwrap();
+    let sb = build_slice_solution(&b, &none, 1).unwrap();
     assert_eq!(sa.component_count(), sb.component_count());
     for k in 0..sa.slice_count() {
         assert_eq!(
@@ -298,22 +301,63 @@ fn pruning_keeps_verdicts() {
         }
     }
     let s = scene("walled", discs, bar(5, 1.0, 2.0), vec![]);
-    let a = build_slice_solution(&s, &BTreeMap::new(), 2).unwrap();
     let b = build_slice_solution(&s, &params(&[("prune", "false")]), 2).unwrap();
-    let pa: usize = (0..a.slice_count()).map(|k| a.slice_discs(k).len()).sum();
     let pb: usize = (0..b.slice_count()).map(|k| b.slice_discs(k).len()).sum();
-    assert!(pa < pb, "pruning dropped nothing: {pa} vs {pb}");
-    for (x, y, t) in [
-        (30.0, 30.0, 0.0),
-        (20.0, 40.0, 2.0),
-        (80.0, 30.0, 1.0),
-        (-10.0, 0.0, 0.0),
-    ] {
-        let (la, lb) = (a.locate(&Pose::new(x, y, t)), b.locate(&Pose::new(x, y, t)));
-        assert_eq!(cage_verdict(&a, la), cage_verdict(&b, lb), "({x},{y},{t})");
+    let mut kept = Vec::new();
+    for rule in ["boundary", "band"] {
+        let a = build_slice_solution(&s, &params(&[("prune", rule)]), 2).unwrap();
+        let stats = a.stats();
+        assert_eq!(stats["prune_applied"], rule);
+        let pa: usize = (0..a.slice_count()).map(|k| a.slice_discs(k).len()).sum();
+        assert!(pa < pb, "{rule}: pruning dropped nothing: {pa} vs {pb}");
+        kept.push(pa);
+        if rule == "boundary" {
+            // The walls are thick: dropping their inner discs leaves holes, which must go.
+            assert!(stats["holes_removed"].as_u64().unwrap() > 0, "{stats}");
+        }
+        // Room, door, outside, and (boundary rule: its holes are removed) inside the walls, at
+        // several orientations. The band rule leaves holes in thick walls, whose points it
+        // may place in a free cell instead of `collision`.
+        let mut points = vec![(30.0, 30.0), (20.0, 40.0), (80.0, 30.0), (-10.0, 0.0)];
+        if rule == "boundary" {
+            points.extend([(52.0, 30.0), (5.0, 5.0), (30.0, 55.0)]);
+        }
+        for (x, y) in points {
+            for t in [0.0, 0.7, 1.3, 2.0, 3.1, 4.4, 5.9] {
+                let (la, lb) = (a.locate(&Pose::new(x, y, t)), b.locate(&Pose::new(x, y, t)));
+                assert_eq!(
+                    cage_verdict(&a, la),
+                    cage_verdict(&b, lb),
+                    "{rule}: ({x},{y},{t})"
+                );
+            }
+        }
+        assert_eq!(
+            pair_verdict(
+                a.locate(&Pose::new(30.0, 30.0, 0.0)),
+                a.locate(&Pose::new(20.0, 40.0, 2.0))
+            ),
+            PairVerdict::Unknown
+        );
+        assert_eq!(
+            cage_verdict(&a, a.locate(&Pose::new(30.0, 30.0, 0.0))),
+            CageVerdict::Caged
+        );
+        check_all(&a, &s);
     }
+    // The boundary rule keeps far fewer discs than the band.
+    assert!(kept[0] * 2 < kept[1], "{kept:?}");
+}
+
+#[test]
+fn boundary_pruning_falls_back_to_band_for_unequal_radii() {
+    let mut discs = ring(12.0, 1.5, 4, 0.9);
+    discs.push(Disc::new(0.0, 14.0, 2.5));
+    let s = scene("ring-post", discs, bar(5, 1.0, 2.0), vec![]);
+    let a = build_slice_solution(&s, &BTreeMap::new(), 1).unwrap();
+    assert_eq!(a.stats()["prune_applied"], "band");
     assert_eq!(
-        cage_verdict(&a, a.locate(&Pose::new(30.0, 30.0, 0.0))),
+        cage_verdict(&a, a.locate(&Pose::new(0.0, 0.0, 0.0))),
         CageVerdict::Caged
     );
     check_all(&a, &s);

@@ -87,6 +87,18 @@ pub(crate) fn triangulate(discs: Vec<Disc>) -> Result<(DelaunayTriangulation<Sli
     Ok((load(&merged)?, m))
 }
 
+/// Whether a Delaunay triangle with `unblocked` unblocked edges is a covered cell. All edges
+/// blocked: [`triangle_covered`]. One unblocked edge, equal radii: an obtuse triangle can still
+/// be covered by its three discs (the disc opposite its long edge covers that edge's middle), so
+/// the general test decides; with unequal radii, or more unblocked edges, the cell is free.
+pub fn cell_covered(p: &[[f64; 2]; 3], r: &[f64; 3], unblocked: usize, tol: f64) -> bool {
+    match unblocked {
+        0 => triangle_covered(p, r, tol),
+        1 if r[0] == r[1] && r[1] == r[2] => triangle_covered(p, r, tol),
+        _ => false,
+    }
+}
+
 /// `|a - b| < rad_a + rad_b - tol`: the segment ab is covered by the two open discs.
 #[inline]
 pub fn edge_blocked(a: [f64; 2], ra: f64, b: [f64; 2], rb: f64, tol: f64) -> bool {
@@ -103,7 +115,9 @@ pub fn edge_blocked(a: [f64; 2], ra: f64, b: [f64; 2], rb: f64, tol: f64) -> boo
 /// Sound: `false` whenever the answer is in doubt.
 ///
 /// Equal radii: the point of a triangle farthest from its vertices is at most the circumradius
-/// away, so `circumradius < rad - tol` suffices. Unequal radii: `min_i pow_i(x)` (power
+/// away, so `circumradius < rad - tol` suffices; it is exact for acute triangles, and obtuse
+/// ones that fail it go to the general test (a flat triangle under two overlapping discs is
+/// covered although its circumradius is large). Unequal radii: `min_i pow_i(x)` (power
 /// distances) is, inside each power cell, a convex function, so its maximum over the triangle is
 /// attained at a vertex of a power cell clipped to the triangle: a triangle vertex, a crossing
 /// of a radical axis with an edge, or the radical centre. Each candidate must lie in some disc
@@ -119,7 +133,16 @@ pub fn triangle_covered(p: &[[f64; 2]; 3], r: &[f64; 3], tol: f64) -> bool {
         let o =
             (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0]);
         // circumradius^2 = a^2 b^2 c^2 / (4 o^2) with o twice the signed area.
-        return a2 * b2 * c2 < 4.0 * o * o * rad * rad;
+        if a2 * b2 * c2 < 4.0 * o * o * rad * rad {
+            return true;
+        }
+        // An obtuse triangle's farthest point from its vertices is on its longest edge, closer
+        // than the circumradius: the general test finds it. (Acute: the circumcentre is the
+        // farthest point, so the test above was exact.)
+        let obtuse = a2 > b2 + c2 || b2 > a2 + c2 || c2 > a2 + b2;
+        if !obtuse {
+            return false;
+        }
     }
     general_covered(p, r, tol)
 }
@@ -226,6 +249,8 @@ pub struct SliceFree {
     /// The collision discs when the centres span no triangle (fewer than 3, or collinear):
     /// the free space is then the plane minus these discs.
     pub degenerate_discs: Vec<Disc>,
+    /// Holes removed as lying inside the collision set (boundary pruning).
+    pub holes: usize,
 }
 
 /// Everything about one slice, for checking and rendering.
@@ -236,8 +261,14 @@ pub struct SliceCells {
     /// Every Delaunay triangle, counter-clockwise vertex indices.
     pub triangles: Vec<[usize; 3]>,
     pub covered: Vec<bool>,
-    /// Component of each triangle (`None` when covered); component 0 holds the outer face.
+    /// Component of each triangle (`None` when covered or void); component 0 holds the outer
+    /// face.
     pub triangle_comp: Vec<Option<u32>>,
+    /// Triangles of holes removed as lying inside the collision set (boundary pruning).
+    pub void: Vec<bool>,
+    /// One witness point per removed hole: outside every disc here, inside the full collision
+    /// set of the slice.
+    pub holes: Vec<[f64; 2]>,
     /// Every Delaunay edge: its vertices, whether blocked, and the triangles on either side
     /// (`None` = outer face).
     pub edges: Vec<SliceEdge>,
@@ -278,11 +309,17 @@ pub(crate) struct Built {
     pub tri: DelaunayTriangulation<SliceVertex>,
     pub covered: Vec<bool>,
     pub blocked: Vec<bool>,
-    /// Component per face index (0 = outer face), `u32::MAX` for covered triangles.
+    /// Component per face index (0 = outer face), `u32::MAX` for covered triangles, [`VOID`]
+    /// for triangles of removed holes.
     pub comp: Vec<u32>,
     pub n_comps: u32,
     pub centres: usize,
+    /// Witness points of the removed holes (see [`Built::void_holes`]).
+    pub holes: Vec<[f64; 2]>,
 }
+
+/// Component mark of a free triangle removed as part of a hole inside the collision set.
+pub const VOID: u32 = u32::MAX - 1;
 
 pub(crate) fn build_cells(discs: Vec<Disc>, tol: f64) -> Result<Built> {
     let (tri, centres) = triangulate(discs)?;
@@ -297,15 +334,16 @@ pub(crate) fn build_cells(discs: Vec<Disc>, tol: f64) -> Result<Built> {
     let nf = tri.num_all_faces();
     let mut covered = vec![false; nf];
     for f in tri.inner_faces() {
-        let edges = f.adjacent_edges();
-        if edges
+        let unblocked = f
+            .adjacent_edges()
             .iter()
-            .all(|e| blocked[e.as_undirected().fix().index()])
-        {
+            .filter(|e| !blocked[e.as_undirected().fix().index()])
+            .count();
+        if unblocked <= 1 {
             let v = f.vertices();
             let p = [0, 1, 2].map(|i| [v[i].data().pos.x, v[i].data().pos.y]);
             let r = [0, 1, 2].map(|i| v[i].data().rad);
-            covered[f.fix().index()] = triangle_covered(&p, &r, tol);
+            covered[f.fix().index()] = cell_covered(&p, &r, unblocked, tol);
         }
     }
     let mut parent: Vec<u32> = (0..nf as u32).collect();
@@ -341,7 +379,125 @@ pub(crate) fn build_cells(discs: Vec<Disc>, tol: f64) -> Result<Built> {
         comp,
         n_comps,
         centres,
+        holes: Vec::new(),
     })
+}
+
+impl Built {
+    /// Removes the bounded components that lie wholly inside the collision set, when the
+    /// triangulated discs are a subset that keeps every disc reaching the set's boundary
+    /// (boundary pruning, see `boundary.rs`) and all have one radius.
+    ///
+    /// With equal radii the free cells are the complement of a complex that contains the alpha
+    /// complex and lies in the union, so each component holds at most one component of the
+    /// complement of the union, which is either free or a hole: one witness point decides. The
+    /// witness is the circumcentre of one of the component's triangles that lies inside that
+    /// triangle and farther than the radius (plus `tol`) from its vertices: by the empty-circle
+    /// property it is outside every disc, so in the component's free region. `in_sigma` must
+    /// answer `true` only for points certainly inside the full collision set. Components
+    /// without a witness are kept, and so is every component with an edge or a triangle whose
+    /// status the tolerance decided (blocked or covered with discs `4 tol` larger): two
+    /// complement components could meet there. Unequal radii: nothing is removed. Returns the
+    /// number of holes removed.
+    pub fn void_holes(&mut self, tol: f64, in_sigma: impl Fn(f64, f64) -> bool) -> usize {
+        let n = self.n_comps as usize;
+        if n <= 1 {
+            return 0;
+        }
+        let mut radii = self.tri.vertices().map(|v| v.data().rad);
+        let rad = radii.next().unwrap_or(0.0);
+        if radii.any(|r| r != rad) {
+            return 0;
+        }
+        let outer = self.comp[self.tri.outer_face().fix().index()] as usize;
+        // 0: undecided, 1: free, 2: hole.
+        let mut state = vec![0u8; n];
+        state[outer] = 1;
+        let mut undecided = n - 1;
+        let mut witness = vec![[0.0; 2]; n];
+        let lim = rad + tol;
+        for f in self.tri.inner_faces() {
+            if undecided == 0 {
+                break;
+            }
+            let i = f.fix().index();
+            if self.covered[i] {
+                continue;
+            }
+            let c = self.comp[i] as usize;
+            if state[c] != 0 {
+                continue;
+            }
+            let v = f.positions();
+            let w = f.circumcenter();
+            let inside = (0..3).all(|k| {
+                let (a, b) = (v[k], v[(k + 1) % 3]);
+                robust::orient2d(
+                    robust::Coord { x: a.x, y: a.y },
+                    robust::Coord { x: b.x, y: b.y },
+                    robust::Coord { x: w.x, y: w.y },
+                ) > 0.0
+            });
+            let clear = v
+                .iter()
+                .all(|p| (p.x - w.x).powi(2) + (p.y - w.y).powi(2) > lim * lim);
+            if !(inside && clear && w.x.is_finite() && w.y.is_finite()) {
+                continue;
+            }
+            state[c] = if in_sigma(w.x, w.y) { 2 } else { 1 };
+            witness[c] = [w.x, w.y];
+            undecided -= 1;
+        }
+        // Keep hole candidates with a tolerance-decided edge or triangle.
+        if state.contains(&2) {
+            let loose = -4.0 * tol;
+            for f in self.tri.inner_faces() {
+                let i = f.fix().index();
+                if self.covered[i] || state[self.comp[i] as usize] != 2 {
+                    continue;
+                }
+                let v = f.vertices();
+                let p = [0, 1, 2].map(|k| [v[k].data().pos.x, v[k].data().pos.y]);
+                let r = [0, 1, 2].map(|k| v[k].data().rad);
+                let mut doubtful = false;
+                let mut unblocked_loose = 0;
+                for e in f.adjacent_edges() {
+                    let ue = e.as_undirected();
+                    let [a, b] = ue.vertices();
+                    let (a, b) = (a.data(), b.data());
+                    let loose_blocked =
+                        edge_blocked([a.pos.x, a.pos.y], a.rad, [b.pos.x, b.pos.y], b.rad, loose);
+                    doubtful |= loose_blocked != self.blocked[ue.fix().index()];
+                    unblocked_loose += usize::from(!loose_blocked);
+                }
+                doubtful |= cell_covered(&p, &r, unblocked_loose, loose);
+                if doubtful {
+                    state[self.comp[i] as usize] = 1;
+                }
+            }
+        }
+        let holes = state.iter().filter(|&&s| s == 2).count();
+        if holes == 0 {
+            return 0;
+        }
+        let mut new_id = vec![VOID; n];
+        let mut next = 0u32;
+        for c in 0..n {
+            if state[c] == 2 {
+                self.holes.push(witness[c]);
+            } else {
+                new_id[c] = next;
+                next += 1;
+            }
+        }
+        for (f, c) in self.comp.iter_mut().enumerate() {
+            if !self.covered[f] && (*c as usize) < n {
+                *c = new_id[*c as usize];
+            }
+        }
+        self.n_comps = next;
+        holes
+    }
 }
 
 impl Built {
@@ -353,6 +509,9 @@ impl Built {
             let i = f.fix().index();
             if self.covered[i] {
                 n_covered += 1;
+                continue;
+            }
+            if self.comp[i] == VOID {
                 continue;
             }
             let v = f.vertices();
@@ -377,6 +536,7 @@ impl Built {
             } else {
                 Vec::new()
             },
+            holes: self.holes.len(),
         }
     }
 
@@ -415,12 +575,14 @@ impl Built {
         let mut triangles = Vec::new();
         let mut covered = Vec::new();
         let mut triangle_comp = Vec::new();
+        let mut void = Vec::new();
         for f in self.tri.inner_faces() {
             let i = f.fix().index();
             face_row[i] = triangles.len();
             triangles.push(f.vertices().map(|v| v.fix().index()));
             covered.push(self.covered[i]);
-            triangle_comp.push(if self.covered[i] {
+            void.push(!self.covered[i] && self.comp[i] == VOID);
+            triangle_comp.push(if self.covered[i] || self.comp[i] == VOID {
                 None
             } else {
                 Some(self.comp[i])
@@ -449,6 +611,8 @@ impl Built {
             triangles,
             covered,
             triangle_comp,
+            void,
+            holes: self.holes.clone(),
             edges,
             n_comps: self.n_comps,
         }

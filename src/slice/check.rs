@@ -57,7 +57,7 @@ pub fn check_cells(cells: &SliceCells, samples: usize) -> Vec<String> {
                     }
                 }
             }
-        } else if cells.triangle_comp[i].is_none() {
+        } else if cells.triangle_comp[i].is_none() && !cells.void[i] {
             problems.push(format!("free triangle {i} has no component"));
         }
     }
@@ -65,6 +65,8 @@ pub fn check_cells(cells: &SliceCells, samples: usize) -> Vec<String> {
         match f {
             None => Some(Some(0)),
             Some(t) if cells.covered[t] => None,
+            // Void triangles (removed holes) must form whole components of their own: `None`
+            // differs from every component.
             Some(t) => Some(cells.triangle_comp[t]),
         }
     };
@@ -78,6 +80,35 @@ pub fn check_cells(cells: &SliceCells, samples: usize) -> Vec<String> {
                     "unblocked edge {i} joins free cells of components {a:?} and {b:?}"
                 ));
             }
+        }
+    }
+    problems
+}
+
+/// Problems with the holes removed from slice `k` (boundary pruning): each witness must lie
+/// outside every triangulated disc and inside the slice's full (unpruned) collision set.
+pub fn check_holes(sol: &SliceSolution, k: usize) -> Vec<String> {
+    let mut problems = Vec::new();
+    let Ok(cells) = sol.slice_cells(k) else {
+        return vec![format!("slice {k} does not rebuild")];
+    };
+    if cells.holes.is_empty() {
+        return problems;
+    }
+    let sl = sol.partition().slices[k];
+    let full =
+        super::cells::collision_discs(&sol.obstacles, &sol.object, sl.phi, sol.partition().shrink);
+    for w in &cells.holes {
+        let p = P2::new(w[0], w[1]);
+        if let Some(d) = cells.discs.iter().find(|d| in_disc(&p, d)) {
+            problems.push(format!(
+                "slice {k}: hole witness {w:?} inside a triangulated disc {d:?}"
+            ));
+        }
+        if !full.iter().any(|d| in_disc(&p, d)) {
+            problems.push(format!(
+                "slice {k}: hole witness {w:?} is not in the collision set: a free region was removed"
+            ));
         }
     }
     problems

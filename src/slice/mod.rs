@@ -7,6 +7,7 @@
 //! whose regions overlap; [`solution`] answers queries; [`volume`] gives certified volume
 //! bounds; [`check`] is an independent checker of the certificates, used by the tests.
 
+pub mod boundary;
 pub mod cells;
 pub mod check;
 pub mod graph;
@@ -62,8 +63,118 @@ pub struct SliceSettings {
     pub diam: f64,
     pub max_slices: usize,
     pub volume_depth: u32,
-    pub prune: bool,
+    pub prune: PruneRule,
     pub prune_margin: f64,
+}
+
+/// Which collision discs a slice triangulates (dropping discs is always sound).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PruneRule {
+    /// Every collision disc.
+    None,
+    /// Drop discs buried deeper than `(1 + prune_margin) rad` (see `prune.rs`).
+    Band,
+    /// Keep only discs that may reach the boundary of the collision set, and remove the holes
+    /// this leaves (see `boundary.rs`). The default. Holes can be recognised only when all
+    /// obstacle discs have one radius and all object discs another (every slice disc then has
+    /// the same radius); otherwise this rule falls back to `band`.
+    Boundary,
+}
+
+impl PruneRule {
+    pub fn name(self) -> &'static str {
+        match self {
+            PruneRule::None => "none",
+            PruneRule::Band => "band",
+            PruneRule::Boundary => "boundary",
+        }
+    }
+}
+
+fn one_radius(discs: &[Disc]) -> bool {
+    discs.windows(2).all(|w| w[0].r == w[1].r)
+}
+
+/// The per-build pruning data of a [`PruneRule`].
+#[derive(Clone, Debug)]
+pub(crate) enum Pruner {
+    None,
+    Band(prune::DepthGrid, f64),
+    Boundary(boundary::BoundaryPruner),
+}
+
+impl Pruner {
+    pub(crate) fn new(st: &SliceSettings, obstacles: &[Disc], object: &[Disc]) -> Pruner {
+        match st.prune {
+            PruneRule::None => Pruner::None,
+            PruneRule::Band => Self::band(st, obstacles),
+            PruneRule::Boundary if !(one_radius(obstacles) && one_radius(object)) => {
+                Self::band(st, obstacles)
+            }
+            PruneRule::Boundary => {
+                let g_max = object
+                    .iter()
+                    .map(|d| d.r - st.partition.shrink)
+                    .fold(0.0, f64::max);
+                Pruner::Boundary(boundary::BoundaryPruner::new(
+                    obstacles,
+                    g_max,
+                    PRUNE_GRID_CELLS,
+                    st.tol,
+                ))
+            }
+        }
+    }
+
+    fn band(st: &SliceSettings, obstacles: &[Disc]) -> Pruner {
+        match prune::DepthGrid::new(obstacles, PRUNE_GRID_CELLS) {
+            Some(g) => Pruner::Band(g, st.prune_margin),
+            None => Pruner::None,
+        }
+    }
+
+    /// The rule applied, after fallbacks.
+    pub(crate) fn rule(&self) -> PruneRule {
+        match self {
+            Pruner::None => PruneRule::None,
+            Pruner::Band(..) => PruneRule::Band,
+            Pruner::Boundary(_) => PruneRule::Boundary,
+        }
+    }
+
+    /// The collision discs of the core at `phi` that this rule keeps.
+    pub(crate) fn discs(
+        &self,
+        obstacles: &[Disc],
+        object: &[Disc],
+        phi: f64,
+        shrink: f64,
+    ) -> Vec<Disc> {
+        match self {
+            Pruner::None => cells::collision_discs(obstacles, object, phi, shrink),
+            Pruner::Band(g, margin) => {
+                prune::pruned_collision_discs(obstacles, object, phi, shrink, g, *margin)
+            }
+            Pruner::Boundary(b) => b.slice_discs(object, phi, shrink),
+        }
+    }
+
+    /// One slice's cells: triangulation, blocked edges, covered triangles, components, and
+    /// (boundary rule) the holes removed.
+    pub(crate) fn build_cells(
+        &self,
+        obstacles: &[Disc],
+        object: &[Disc],
+        phi: f64,
+        shrink: f64,
+        tol: f64,
+    ) -> Result<cells::Built> {
+        let mut b = cells::build_cells(self.discs(obstacles, object, phi, shrink), tol)?;
+        if let Pruner::Boundary(p) = self {
+            b.void_holes(tol, |x, y| p.in_sigma(object, phi, shrink, x, y));
+        }
+        Ok(b)
+    }
 }
 
 /// The slice method prepared on one scene.
@@ -103,13 +214,13 @@ impl SliceMethod {
             },
             ParamSpec {
                 key: "prune",
-                default: Some(ParamValue::Bool(true)),
-                doc: "drop collision discs certainly buried in the collision set (sound; faster)",
+                default: Some(ParamValue::Str("boundary".into())),
+                doc: "which collision discs to triangulate (dropping is always sound): boundary = only discs that may reach the collision set's boundary, holes left inside it removed; band = drop discs buried deeper than (1 + prune_margin) rad; none (or false) = all",
             },
             ParamSpec {
                 key: "prune_margin",
                 default: Some(ParamValue::Float(DEFAULT_PRUNE_MARGIN)),
-                doc: "a disc of radius rad is dropped when a ball of radius (1 + prune_margin) rad about its centre is buried",
+                doc: "prune=band: a disc of radius rad is dropped when a ball of radius (1 + prune_margin) rad about its centre is buried",
             },
             ParamSpec {
                 key: "volume_depth",
@@ -142,7 +253,14 @@ impl SliceMethod {
             Some(d) => d as u32,
             None => DEFAULT_VOLUME_DEPTH,
         };
-        let prune = rd.bool("prune")?.unwrap_or(true);
+        let prune = match rd
+            .choice("prune", &["boundary", "band", "none", "true", "false"])?
+            .as_deref()
+        {
+            Some("band") => PruneRule::Band,
+            Some("none") | Some("false") => PruneRule::None,
+            _ => PruneRule::Boundary,
+        };
         let prune_margin = match rd.f64("prune_margin")? {
             Some(m) if m < 0.0 => return Err(rd.reject("prune_margin", m, "must be >= 0")),
             Some(m) => m,
@@ -303,22 +421,15 @@ impl SlicePrepared {
         let (obstacles, object) = (&self.obstacles, &self.object);
         let shrink = st.partition.shrink;
         let tg = Instant::now();
-        let grid = if st.prune {
-            prune::DepthGrid::new(obstacles, PRUNE_GRID_CELLS)
-        } else {
-            None
-        };
+        let pruner = Pruner::new(st, obstacles, object);
         let grid_ms = tg.elapsed().as_secs_f64() * 1e3;
-        let margin = st.prune_margin;
         let t0 = Instant::now();
         let built: Vec<Result<(SliceFree, _)>> = pool.install(|| {
             st.partition
                 .slices
                 .par_iter()
                 .map(|sl| {
-                    let discs =
-                        slice_discs(obstacles, object, sl.phi, shrink, grid.as_ref(), margin);
-                    let b = cells::build_cells(discs, tol)?;
+                    let b = pruner.build_cells(obstacles, object, sl.phi, shrink, tol)?;
                     let mut free = b.free();
                     for t in free.triangles.iter_mut() {
                         *t = graph::ccw(*t);
@@ -420,8 +531,7 @@ impl SlicePrepared {
                 ("graph".into(), graph_ms),
             ],
             ball: OnceLock::new(),
-            grid,
-            prune_margin: margin,
+            pruner,
         })
     }
 }
@@ -445,7 +555,7 @@ impl Prepared for SlicePrepared {
             "volume_depth".into(),
             ParamValue::Int(s.volume_depth as i64),
         );
-        p.insert("prune".into(), ParamValue::Bool(s.prune));
+        p.insert("prune".into(), ParamValue::Str(s.prune.name().into()));
         p.insert("prune_margin".into(), ParamValue::Float(s.prune_margin));
         p
     }
@@ -455,43 +565,15 @@ impl Prepared for SlicePrepared {
     }
 }
 
-/// The collision discs of the core at `phi` (pruned through `grid` when given).
-pub fn slice_discs(
-    obstacles: &[Disc],
-    object: &[Disc],
-    phi: f64,
-    shrink: f64,
-    grid: Option<&prune::DepthGrid>,
-    margin: f64,
-) -> Vec<Disc> {
-    match grid {
-        Some(g) => prune::pruned_collision_discs(obstacles, object, phi, shrink, g, margin),
-        None => cells::collision_discs(obstacles, object, phi, shrink),
-    }
-}
-
 impl SlicePrepared {
     /// Every slice's collision discs as the build would triangulate them (for benchmarks).
     pub fn all_slice_discs(&self) -> Vec<Vec<Disc>> {
         let st = &self.settings;
-        let grid = if st.prune {
-            prune::DepthGrid::new(&self.obstacles, PRUNE_GRID_CELLS)
-        } else {
-            None
-        };
+        let pruner = Pruner::new(st, &self.obstacles, &self.object);
         st.partition
             .slices
             .iter()
-            .map(|sl| {
-                slice_discs(
-                    &self.obstacles,
-                    &self.object,
-                    sl.phi,
-                    st.partition.shrink,
-                    grid.as_ref(),
-                    st.prune_margin,
-                )
-            })
+            .map(|sl| pruner.discs(&self.obstacles, &self.object, sl.phi, st.partition.shrink))
             .collect()
     }
 }

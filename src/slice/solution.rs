@@ -1,7 +1,7 @@
 //! The built slice approximation: locating configurations, components, volume bounds, and the
 //! per-slice views for rendering and checking.
 
-use super::cells::{build_cells, merge_duplicates, SliceCells, SliceFree};
+use super::cells::{merge_duplicates, SliceCells, SliceFree};
 use super::graph::{orient, TriEntry};
 use super::partition::Partition;
 use super::volume::SliceGeometry;
@@ -30,8 +30,7 @@ pub struct SliceSolution {
     pub(crate) volume_depth: u32,
     pub(crate) timings: Vec<(String, f64)>,
     pub(crate) ball: OnceLock<BallModel>,
-    pub(crate) grid: Option<super::prune::DepthGrid>,
-    pub(crate) prune_margin: f64,
+    pub(crate) pruner: super::Pruner,
 }
 
 /// One free triangle of a slice view, with its graph component.
@@ -87,13 +86,11 @@ impl SliceSolution {
     }
 
     fn raw_discs(&self, k: usize) -> Vec<Disc> {
-        super::slice_discs(
+        self.pruner.discs(
             &self.obstacles,
             &self.object,
             self.partition.slices[k].phi,
             self.partition.shrink,
-            self.grid.as_ref(),
-            self.prune_margin,
         )
     }
 
@@ -104,7 +101,16 @@ impl SliceSolution {
 
     /// Rebuilds slice `k` in full (every triangle and edge), for checking and rendering.
     pub fn slice_cells(&self, k: usize) -> Result<SliceCells> {
-        Ok(build_cells(self.raw_discs(k), self.tol)?.cells())
+        Ok(self
+            .pruner
+            .build_cells(
+                &self.obstacles,
+                &self.object,
+                self.partition.slices[k].phi,
+                self.partition.shrink,
+                self.tol,
+            )?
+            .cells())
     }
 
     /// The view of the slice containing `theta`.
@@ -248,6 +254,8 @@ impl Solution for SliceSolution {
             "triangles": triangles,
             "covered_triangles": covered,
             "free_triangles": free,
+            "prune_applied": self.pruner.rule().name(),
+            "holes_removed": self.slices.iter().map(|s| s.holes).sum::<usize>(),
             "slice_components": cells,
             "components": self.n_components,
             "shrink": self.partition.shrink,
