@@ -24,6 +24,9 @@
 use crate::geometry::Disc;
 use std::f64::consts::TAU;
 
+/// Node spacing of the nearest-disc field, as a fraction of the smallest obstacle radius (it
+/// only proposes candidate covers, each then tested exactly).
+const FIELD_CELL: f64 = 0.5;
 /// Longest arc piece, in radians, tested against one covering disc.
 const PIECE: f64 = 0.6;
 /// Covered intervals of an obstacle circle are shrunk by this angle before the exposed arcs
@@ -196,7 +199,7 @@ impl BoundaryPruner {
             by1 = by1.max(d.y + d.r + reach);
         }
         let area = (bx1 - bx0) * (by1 - by0);
-        let mut cell = (0.25 * r_min).max((area / max_cells.max(1) as f64).sqrt());
+        let mut cell = (FIELD_CELL * r_min).max((area / max_cells.max(1) as f64).sqrt());
         if !(cell.is_finite() && cell > 0.0) {
             cell = 1.0;
         }
@@ -299,12 +302,7 @@ impl BoundaryPruner {
                         continue;
                     }
                     let (qx, qy, rad) = (o.x - layers[i].0, o.y - layers[i].1, o.r + layers[i].2);
-                    let covered = self.piece_covered_by_layer(p, qx, qy, rad, j, i, i, &layers)
-                        || (0..m).any(|k| {
-                            k != i
-                                && support[k] > support[i]
-                                && self.piece_covered_by_layer(p, qx, qy, rad, j, i, k, &layers)
-                        });
+                    let covered = self.piece_covered(p, qx, qy, rad, j, i, &support, &layers);
                     keep[i] = !covered;
                 }
             }
@@ -315,6 +313,28 @@ impl BoundaryPruner {
             }
         }
         out
+    }
+
+    /// Whether the piece `p` of collision circle `(q, rad)` (obstacle `j`, layer `i`) is
+    /// certainly covered by one disc of a layer further out along its normal or of its own
+    /// layer (tried last: on a straight wall the cover comes from further out).
+    #[allow(clippy::too_many_arguments)]
+    fn piece_covered(
+        &self,
+        p: &Piece,
+        qx: f64,
+        qy: f64,
+        rad: f64,
+        j: usize,
+        i: usize,
+        support: &[f64],
+        layers: &[(f64, f64, f64)],
+    ) -> bool {
+        (0..layers.len()).any(|k| {
+            k != i
+                && support[k] > support[i]
+                && self.piece_covered_by_layer(p, qx, qy, rad, j, i, k, layers)
+        }) || self.piece_covered_by_layer(p, qx, qy, rad, j, i, i, layers)
     }
 
     /// Whether one disc of layer `k` covers the piece `p` of collision circle `(q, rad)` (of
