@@ -5,9 +5,11 @@
 //! with `g_i = r_i - shrink`. Their union is `Sigma = U (+) K'` (Minkowski sum) with `U` the
 //! obstacle union and `K'` the union of the discs `B(-Rot(phi) Y_i, g_i)`. A point `z` on the
 //! circle of `(j, i)` with outward normal `n` is `u + k` with `u = X_j + R_j n` and
-//! `k = -Rot Y_i + g_i n`; if `u` is inside `U`, `z` is inside `Sigma`. So only the arcs of
-//! obstacle circles exposed on the boundary of `U` (computed once per build, independent of
-//! `phi`) can reach the boundary of `Sigma`. An exposed arc of `(j, i)` is **certified covered**
+//! `k = -Rot Y_i + g_i n`; if `u` is inside `U`, `z` is inside `Sigma`; likewise if
+//! `X_j + (R_j + g_i) n` is inside the union `U_g` of the obstacle discs grown by `g_i`, since
+//! `Sigma` contains `U_g - Rot Y_i`. So only the arcs of grown obstacle circles exposed on the
+//! boundary of `U_g` (computed once per build, independent of `phi`, at the smallest `g`: an
+//! arc covered there stays covered when all discs grow) can reach the boundary of `Sigma`. An exposed arc of `(j, i)` is **certified covered**
 //! when one other collision disc contains it with margin (exact test: the farthest point of an
 //! arc from a centre is an end point or the point facing away from it). A disc none of whose
 //! exposed arcs is uncertified is dropped: it contributes nothing to the boundary of `Sigma`.
@@ -85,10 +87,11 @@ fn exposed_arcs(discs: &[Disc], i: usize, neighbours: &[u32]) -> Vec<(f64, f64)>
         }
         let e = discs[j];
         let (dx, dy) = (e.x - d.x, e.y - d.y);
-        let dist = dx.hypot(dy);
-        if dist >= d.r + e.r {
+        let d2 = dx * dx + dy * dy;
+        if d2 >= (d.r + e.r) * (d.r + e.r) {
             continue;
         }
+        let dist = d2.sqrt();
         // Disc i inside disc j (ties between identical discs: the lower index stays).
         if dist + d.r < e.r || (dist + d.r == e.r && j < i) {
             return Vec::new();
@@ -141,15 +144,27 @@ impl BoundaryPruner {
     /// The orientation-independent part: exposed arcs of the obstacle circles and the
     /// nearest-disc field, over the reach of core discs up to radius `g_max`. The field has
     /// at most about `max_cells` nodes. `tol` is the margin of every certification.
-    pub fn new(obstacles: &[Disc], g_max: f64, max_cells: usize, tol: f64) -> BoundaryPruner {
+    pub fn new(
+        obstacles: &[Disc],
+        g_min: f64,
+        g_max: f64,
+        max_cells: usize,
+        tol: f64,
+    ) -> BoundaryPruner {
         let n = obstacles.len();
         let r_max = obstacles.iter().map(|d| d.r).fold(0.0, f64::max);
         let r_min = obstacles.iter().map(|d| d.r).fold(f64::INFINITY, f64::min);
         let mut pieces = Vec::new();
         let mut first = Vec::with_capacity(n + 1);
+        // Exposed arcs of the obstacle union grown by the smallest core radius: an arc covered
+        // there stays covered for every larger radius.
+        let grown: Vec<Disc> = obstacles
+            .iter()
+            .map(|d| Disc::new(d.x, d.y, d.r + g_min.max(0.0)))
+            .collect();
         if n > 0 && r_max > 0.0 {
-            let hcell = 2.0 * r_max;
-            let hash = disc_hash(obstacles, hcell);
+            let hcell = 2.0 * (r_max + g_min.max(0.0));
+            let hash = disc_hash(&grown, hcell);
             let mut nb = Vec::new();
             for (i, d) in obstacles.iter().enumerate() {
                 first.push(pieces.len() as u32);
@@ -162,7 +177,7 @@ impl BoundaryPruner {
                         }
                     }
                 }
-                for (a0, span) in exposed_arcs(obstacles, i, &nb) {
+                for (a0, span) in exposed_arcs(&grown, i, &nb) {
                     let k = (span / PIECE).ceil().max(1.0) as usize;
                     let step = span / k as f64;
                     for s in 0..k {
@@ -335,6 +350,11 @@ impl BoundaryPruner {
                 && support[k] > support[i]
                 && self.piece_covered_by_layer(p, qx, qy, rad, j, i, k, layers)
         }) || self.piece_covered_by_layer(p, qx, qy, rad, j, i, i, layers)
+            || (0..layers.len()).any(|k| {
+                k != i
+                    && support[k] <= support[i]
+                    && self.piece_covered_by_layer(p, qx, qy, rad, j, i, k, layers)
+            })
     }
 
     /// Whether one disc of layer `k` covers the piece `p` of collision circle `(q, rad)` (of
@@ -517,7 +537,7 @@ mod keep_tests {
             .map(|k| Disc::new(2.0 * k as f64 - 4.0, 0.3, 1.0))
             .collect();
         let shrink = 0.3;
-        let p = BoundaryPruner::new(&ring, 1.0, 1_000_000, 1e-9);
+        let p = BoundaryPruner::new(&ring, 0.7, 0.7, 1_000_000, 1e-9);
         for s in 0..16 {
             let phi = TAU * s as f64 / 16.0;
             let all = crate::slice::cells::collision_discs(&ring, &object, phi, shrink);
@@ -531,5 +551,69 @@ mod keep_tests {
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod diag {
+    use super::*;
+
+    #[test]
+    #[ignore]
+    fn diagnose_kept_non_contributors() {
+        let scene = crate::families::load_scene("paper:R=4").unwrap();
+        let obstacles = scene.obstacles.discs.clone();
+        let object = scene.object.discs.clone();
+        let shrink = 1.4720302298225405;
+        let p = BoundaryPruner::new(&obstacles, 5.0 - shrink, 5.0 - shrink, 4_000_000, 1e-9);
+        let phi = 0.3;
+        let layers = BoundaryPruner::layers(&object, phi, shrink);
+        let all = crate::slice::cells::collision_discs(&obstacles, &object, phi, shrink);
+        let kept = p.slice_discs(&object, phi, shrink);
+        let (mut single, mut union, mut contrib) = (0, 0, 0);
+        let mut layer_hist = [0usize; 5];
+        for (j, o) in obstacles.iter().enumerate() {
+            let ps = &p.pieces[p.first[j] as usize..p.first[j + 1] as usize];
+            for (i, &(lx, ly, g)) in layers.iter().enumerate() {
+                let (qx, qy, rad) = (o.x - lx, o.y - ly, o.r + g);
+                let is_kept = kept.iter().any(|d| d.x == qx && d.y == qy);
+                // exact contributor?
+                let me = Disc::new(qx, qy, rad);
+                let contributes = (0..1440).any(|s| {
+                    let t = TAU * s as f64 / 1440.0;
+                    let (x, y) = (me.x + rad * t.cos(), me.y + rad * t.sin());
+                    all.iter().all(|e| {
+                        (e.x == me.x && e.y == me.y) || (x - e.x).hypot(y - e.y) >= e.r - 1e-9
+                    })
+                });
+                if contributes && !is_kept {
+                    eprintln!("DROPPED CONTRIBUTOR j={j} i={i} {me:?}");
+                }
+                if !is_kept {
+                    continue;
+                }
+                if contributes {
+                    contrib += 1;
+                    continue;
+                }
+                let all_single = ps.iter().all(|pc| {
+                    all.iter().any(|e| {
+                        !(e.x == qx && e.y == qy)
+                            && arc_inside_disc(qx, qy, rad, &pc.u0, &pc.u1, e.x, e.y, e.r - 1e-9)
+                    })
+                });
+                if all_single {
+                    single += 1;
+                    layer_hist[i] += 1;
+                } else {
+                    union += 1;
+                }
+            }
+        }
+        eprintln!(
+            "kept {} of {}: contributors {contrib}, single-coverable {single} (by layer {layer_hist:?}), union-only {union}",
+            kept.len(),
+            all.len()
+        );
     }
 }

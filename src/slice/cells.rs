@@ -249,6 +249,8 @@ pub struct SliceFree {
     /// The collision discs when the centres span no triangle (fewer than 3, or collinear):
     /// the free space is then the plane minus these discs.
     pub degenerate_discs: Vec<Disc>,
+    /// A rectangle strictly inside the open hull (see `graph::hull_core`).
+    pub hull_core: Option<[f64; 4]>,
     /// Holes removed as lying inside the collision set (boundary pruning).
     pub holes: usize,
 }
@@ -525,6 +527,7 @@ impl Built {
             all_triangles: self.tri.num_inner_faces(),
             covered: n_covered,
             triangles,
+            hull_core: None,
             hull: self.hull(),
             n_comps: self.n_comps,
             centres: self.centres,

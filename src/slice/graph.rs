@@ -66,6 +66,64 @@ pub fn triangles_overlap(a: &[[f64; 2]; 3], b: &[[f64; 2]; 3]) -> bool {
 
 /// The closed triangle lies in the open interior of the counter-clockwise convex `hull`
 /// (i.e. it misses the closed outer region). An empty hull has an empty interior.
+/// An axis-parallel rectangle `[x0, y0, x1, y1]` whose corners lie strictly inside the convex
+/// polygon `h` (exact tests), so that every point of the closed rectangle does too; `None` when
+/// none was found. It lets most points skip the exact hull test.
+pub fn hull_core(h: &[[f64; 2]]) -> Option<[f64; 4]> {
+    if h.len() < 3 {
+        return None;
+    }
+    let n = h.len() as f64;
+    let cx = h.iter().map(|p| p[0]).sum::<f64>() / n;
+    let cy = h.iter().map(|p| p[1]).sum::<f64>() / n;
+    let (mut x0, mut y0, mut x1, mut y1) = (cx, cy, cx, cy);
+    for p in h {
+        x0 = x0.min(p[0]);
+        y0 = y0.min(p[1]);
+        x1 = x1.max(p[0]);
+        y1 = y1.max(p[1]);
+    }
+    let rect = |t: f64| {
+        [
+            cx - t * (cx - x0),
+            cy - t * (cy - y0),
+            cx + t * (x1 - cx),
+            cy + t * (y1 - cy),
+        ]
+    };
+    let fits = |r: [f64; 4]| {
+        [[r[0], r[1]], [r[2], r[1]], [r[2], r[3]], [r[0], r[3]]]
+            .iter()
+            .all(|&c| strictly_inside_convex(h, c))
+    };
+    // Largest scale (by bisection) at which the rectangle about the vertex centroid fits.
+    let (mut lo, mut hi) = (0.0, 1.0);
+    if !fits(rect(1e-9)) {
+        return None;
+    }
+    for _ in 0..30 {
+        let mid = 0.5 * (lo + hi);
+        if fits(rect(mid)) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    (lo > 0.0).then(|| rect(lo)).filter(|&r| fits(r))
+}
+
+/// [`inside_open_hull`], with the points inside `core` (from [`hull_core`]) accepted at once.
+pub fn inside_open_hull_fast(
+    t: &[[f64; 2]; 3],
+    hull: &[[f64; 2]],
+    core: &Option<[f64; 4]>,
+) -> bool {
+    t.iter().all(|&v| {
+        core.is_some_and(|r| v[0] >= r[0] && v[0] <= r[2] && v[1] >= r[1] && v[1] <= r[3])
+            || strictly_inside_convex(hull, v)
+    })
+}
+
 pub fn inside_open_hull(t: &[[f64; 2]; 3], hull: &[[f64; 2]]) -> bool {
     t.iter().all(|&v| strictly_inside_convex(hull, v))
 }
@@ -156,7 +214,7 @@ pub fn slice_pair_joins(
                      check_triangles: bool| {
         for t in &a.triangles {
             let va = oa + t.comp;
-            if uf.find(va) != uf.find(inf) && !inside_open_hull(&t.p, &b.hull) {
+            if uf.find(va) != uf.find(inf) && !inside_open_hull_fast(&t.p, &b.hull, &b.hull_core) {
                 uf.union(va, inf);
                 joins.push((va, inf));
             }
@@ -186,6 +244,36 @@ pub fn slice_pair_joins(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn hull_core_lies_inside_the_hull() {
+        let h = vec![
+            [0.0, 0.0],
+            [10.0, 0.0],
+            [12.0, 5.0],
+            [5.0, 9.0],
+            [-1.0, 4.0],
+        ];
+        let r = hull_core(&h).expect("a core");
+        for i in 0..=20 {
+            for j in 0..=20 {
+                let p = [
+                    r[0] + (r[2] - r[0]) * i as f64 / 20.0,
+                    r[1] + (r[3] - r[1]) * j as f64 / 20.0,
+                ];
+                assert!(strictly_inside_convex(&h, p), "{p:?}");
+            }
+        }
+        assert!((r[2] - r[0]) * (r[3] - r[1]) > 20.0, "{r:?}");
+        let t = [[2.0, 2.0], [3.0, 2.0], [2.0, 3.0]];
+        assert_eq!(
+            inside_open_hull_fast(&t, &h, &Some(r)),
+            inside_open_hull(&t, &h)
+        );
+        let t = [[2.0, 2.0], [30.0, 2.0], [2.0, 3.0]];
+        assert!(!inside_open_hull_fast(&t, &h, &Some(r)));
+        assert!(hull_core(&[[0.0, 0.0], [1.0, 1.0]]).is_none());
+    }
 
     #[test]
     fn overlap_is_closed_and_exact() {

@@ -112,12 +112,12 @@ impl Pruner {
                 Self::band(st, obstacles)
             }
             PruneRule::Boundary => {
-                let g_max = object
-                    .iter()
-                    .map(|d| d.r - st.partition.shrink)
-                    .fold(0.0, f64::max);
+                let g = |d: &Disc| (d.r - st.partition.shrink).max(0.0);
+                let g_min = object.iter().map(g).fold(f64::INFINITY, f64::min);
+                let g_max = object.iter().map(g).fold(0.0, f64::max);
                 Pruner::Boundary(boundary::BoundaryPruner::new(
                     obstacles,
+                    g_min,
                     g_max,
                     PRUNE_GRID_CELLS,
                     st.tol,
@@ -431,6 +431,7 @@ impl SlicePrepared {
                 .map(|sl| {
                     let b = pruner.build_cells(obstacles, object, sl.phi, shrink, tol)?;
                     let mut free = b.free();
+                    free.hull_core = graph::hull_core(&free.hull);
                     for t in free.triangles.iter_mut() {
                         *t = graph::ccw(*t);
                     }
