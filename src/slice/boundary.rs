@@ -57,7 +57,7 @@ pub struct BoundaryPruner {
     /// among those within reach (`u32::MAX`: none).
     x0: f64,
     y0: f64,
-    cell: f64,
+    inv_cell: f64,
     nx: usize,
     ny: usize,
     near: Vec<u32>,
@@ -74,6 +74,65 @@ fn disc_hash(discs: &[Disc], cell: f64) -> std::collections::HashMap<(i64, i64),
             .push(k as u32);
     }
     h
+}
+
+/// For each disc, the discs that may cover part of its circle. Equal radii: the Delaunay
+/// neighbours of its centre (a circle point inside another disc is closer to that centre, so
+/// it leaves the Voronoi cell, whose sides come from Delaunay neighbours). Identical discs:
+/// only the one spade keeps gets neighbours; the others get `None` (no exposed arc: the kept
+/// one has them). Unequal radii: every disc whose centre is within `2 r_max` (hash grid).
+fn neighbour_lists(discs: &[Disc]) -> Vec<Option<Vec<u32>>> {
+    let n = discs.len();
+    let r_max = discs.iter().map(|d| d.r).fold(0.0, f64::max);
+    let equal = discs.windows(2).all(|w| w[0].r == w[1].r);
+    if equal && n >= 3 {
+        #[derive(Clone, Copy)]
+        struct V {
+            p: spade::Point2<f64>,
+            idx: u32,
+        }
+        impl spade::HasPosition for V {
+            type Scalar = f64;
+            fn position(&self) -> spade::Point2<f64> {
+                self.p
+            }
+        }
+        let verts: Vec<V> = discs
+            .iter()
+            .enumerate()
+            .map(|(k, d)| V {
+                p: spade::Point2::new(d.x, d.y),
+                idx: k as u32,
+            })
+            .collect();
+        use spade::Triangulation;
+        if let Ok(t) = spade::DelaunayTriangulation::<V>::bulk_load(verts) {
+            // spade drops only exact duplicates of a kept position (equal radii here).
+            let mut out = vec![None; n];
+            for v in t.vertices() {
+                let i = v.data().idx as usize;
+                out[i] = Some(v.out_edges().map(|e| e.to().data().idx).collect());
+            }
+            return out;
+        }
+    }
+    let hcell = (2.0 * r_max).max(f64::MIN_POSITIVE);
+    let hash = disc_hash(discs, hcell);
+    discs
+        .iter()
+        .map(|d| {
+            let mut nb = Vec::new();
+            let (kx, ky) = ((d.x / hcell).floor() as i64, (d.y / hcell).floor() as i64);
+            for gx in kx - 1..=kx + 1 {
+                for gy in ky - 1..=ky + 1 {
+                    if let Some(l) = hash.get(&(gx, gy)) {
+                        nb.extend_from_slice(l);
+                    }
+                }
+            }
+            Some(nb)
+        })
+        .collect()
 }
 
 /// The arcs of circle `i` not covered by any other disc, as `(start, span)` in radians.
@@ -163,21 +222,11 @@ impl BoundaryPruner {
             .map(|d| Disc::new(d.x, d.y, d.r + g_min.max(0.0)))
             .collect();
         if n > 0 && r_max > 0.0 {
-            let hcell = 2.0 * (r_max + g_min.max(0.0));
-            let hash = disc_hash(&grown, hcell);
-            let mut nb = Vec::new();
-            for (i, d) in obstacles.iter().enumerate() {
+            let neighbours = neighbour_lists(&grown);
+            for (i, nb) in neighbours.iter().enumerate() {
                 first.push(pieces.len() as u32);
-                nb.clear();
-                let (kx, ky) = ((d.x / hcell).floor() as i64, (d.y / hcell).floor() as i64);
-                for gx in kx - 1..=kx + 1 {
-                    for gy in ky - 1..=ky + 1 {
-                        if let Some(l) = hash.get(&(gx, gy)) {
-                            nb.extend_from_slice(l);
-                        }
-                    }
-                }
-                for (a0, span) in exposed_arcs(&grown, i, &nb) {
+                let Some(nb) = nb else { continue };
+                for (a0, span) in exposed_arcs(&grown, i, nb) {
                     let k = (span / PIECE).ceil().max(1.0) as usize;
                     let step = span / k as f64;
                     for s in 0..k {
@@ -258,7 +307,7 @@ impl BoundaryPruner {
             first,
             x0,
             y0,
-            cell,
+            inv_cell: 1.0 / cell,
             nx,
             ny,
             near,
@@ -269,16 +318,15 @@ impl BoundaryPruner {
     /// The obstacle disc nearest (in `|x - X_j| - R_j`) to the grid node nearest `(x, y)`.
     #[inline]
     fn candidate(&self, x: f64, y: f64) -> Option<usize> {
-        let i = (x - self.x0) / self.cell + 0.5;
-        let j = (y - self.y0) / self.cell + 0.5;
-        if !(i >= 0.0 && j >= 0.0) {
+        // Truncating signed casts (cheaper than unsigned ones): a point just left of the grid
+        // may get node 0, which is only a proposal (every candidate is tested exactly);
+        // out-of-range values saturate and fail the bounds test.
+        let i = ((x - self.x0) * self.inv_cell + 0.5) as i64;
+        let j = ((y - self.y0) * self.inv_cell + 0.5) as i64;
+        if i < 0 || j < 0 || i >= self.nx as i64 || j >= self.ny as i64 {
             return None;
         }
-        // Truncation is the floor for these non-negative values.
         let (i, j) = (i as usize, j as usize);
-        if i >= self.nx || j >= self.ny {
-            return None;
-        }
         let k = self.near[j * self.nx + i];
         (k != u32::MAX).then_some(k as usize)
     }
