@@ -430,6 +430,11 @@ impl BoundaryPruner {
             return false;
         }
         let e = self.obstacles[c];
+        // Quick reject: the cover must contain the piece's middle point.
+        let lim = e.r + g - self.tol;
+        if (mx - e.x).powi(2) + (my - e.y).powi(2) >= lim * lim {
+            return false;
+        }
         let (cx, cy, crad) = (e.x - lx, e.y - ly, e.r + g);
         arc_inside_disc(qx, qy, rad, &p.u0, &p.u1, cx, cy, crad - self.tol)
     }

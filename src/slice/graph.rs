@@ -101,7 +101,7 @@ pub fn hull_core(h: &[[f64; 2]]) -> Option<[f64; 4]> {
     if !fits(rect(1e-9)) {
         return None;
     }
-    for _ in 0..30 {
+    for _ in 0..16 {
         let mid = 0.5 * (lo + hi);
         if fits(rect(mid)) {
             lo = mid;
