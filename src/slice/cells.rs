@@ -318,6 +318,8 @@ pub(crate) struct Built {
     pub centres: usize,
     /// Witness points of the removed holes (see [`Built::void_holes`]).
     pub holes: Vec<[f64; 2]>,
+    /// Components removed as holding no free point at all.
+    pub covered_only: usize,
 }
 
 /// Component mark of a free triangle removed as part of a hole inside the collision set.
@@ -382,6 +384,7 @@ pub(crate) fn build_cells(discs: Vec<Disc>, tol: f64) -> Result<Built> {
         n_comps,
         centres,
         holes: Vec::new(),
+        covered_only: 0,
     })
 }
 
@@ -399,8 +402,14 @@ impl Built {
     /// answer `true` only for points certainly inside the full collision set. Components
     /// without a witness are kept, and so is every component with an edge or a triangle whose
     /// status the tolerance decided (blocked or covered with discs `4 tol` larger): two
-    /// complement components could meet there. Unequal radii: nothing is removed. Returns the
-    /// number of holes removed.
+    /// complement components could meet there.
+    ///
+    /// Components are also removed when none of their triangles is (nearly) acute with a
+    /// circumradius of (nearly) the radius or more: a free region's point farthest from the
+    /// centres is a circumcentre inside its own triangle, farther than the radius, so such a
+    /// component holds no free point (it lies in the union of its discs).
+    ///
+    /// Unequal radii: nothing is removed. Returns the number of components removed.
     pub fn void_holes(&mut self, tol: f64, in_sigma: impl Fn(f64, f64) -> bool) -> usize {
         let n = self.n_comps as usize;
         if n <= 1 {
@@ -417,6 +426,10 @@ impl Built {
         state[outer] = 1;
         let mut undecided = n - 1;
         let mut witness = vec![[0.0; 2]; n];
+        // Whether a component has a triangle that could hold a local maximum of the distance to
+        // the centres above `rad` (nearly acute, circumradius nearly `rad` or more): every
+        // free region has one, at its point farthest from the centres.
+        let mut maybe_free = vec![false; n];
         let lim = rad + tol;
         for f in self.tri.inner_faces() {
             if undecided == 0 {
@@ -431,6 +444,19 @@ impl Built {
                 continue;
             }
             let v = f.positions();
+            if !maybe_free[c] {
+                let d2 = |a: spade::Point2<f64>, b: spade::Point2<f64>| {
+                    (a.x - b.x).powi(2) + (a.y - b.y).powi(2)
+                };
+                let (a2, b2, c2) = (d2(v[1], v[2]), d2(v[2], v[0]), d2(v[0], v[1]));
+                let slack = 1.0 + 1e-9;
+                let acute =
+                    a2 <= (b2 + c2) * slack && b2 <= (a2 + c2) * slack && c2 <= (a2 + b2) * slack;
+                let o =
+                    (v[1].x - v[0].x) * (v[2].y - v[0].y) - (v[1].y - v[0].y) * (v[2].x - v[0].x);
+                let big = a2 * b2 * c2 >= 4.0 * o * o * rad * rad * (1.0 - 1e-9);
+                maybe_free[c] = acute && big;
+            }
             let w = f.circumcenter();
             let inside = (0..3).all(|k| {
                 let (a, b) = (v[k], v[(k + 1) % 3]);
@@ -478,7 +504,14 @@ impl Built {
                 }
             }
         }
-        let holes = state.iter().filter(|&&s| s == 2).count();
+        // Undecided components without such a triangle hold no free point: they lie in the
+        // union of the discs (state 3), whatever the tolerance decided.
+        for c in 0..n {
+            if state[c] == 0 && !maybe_free[c] {
+                state[c] = 3;
+            }
+        }
+        let holes = state.iter().filter(|&&s| s >= 2).count();
         if holes == 0 {
             return 0;
         }
@@ -487,6 +520,8 @@ impl Built {
         for c in 0..n {
             if state[c] == 2 {
                 self.holes.push(witness[c]);
+            } else if state[c] == 3 {
+                self.covered_only += 1;
             } else {
                 new_id[c] = next;
                 next += 1;
@@ -539,7 +574,7 @@ impl Built {
             } else {
                 Vec::new()
             },
-            holes: self.holes.len(),
+            holes: self.holes.len() + self.covered_only,
         }
     }
 

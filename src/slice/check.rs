@@ -142,6 +142,45 @@ fn overlap_brute(a: &[[f64; 2]; 3], b: &[[f64; 2]; 3]) -> bool {
     point_in_closed_triangle(&p2(a[0]), b) || point_in_closed_triangle(&p2(b[0]), a)
 }
 
+/// Whether the common part of the two triangles lies in one of their six discs (the builder
+/// skips joining such pairs: that part is in collision at the shared orientation). Checked
+/// apart from the builder's clipping: the common part is the convex hull of the vertices of
+/// each triangle inside the other and the crossings of their edges, so one disc must hold all
+/// of those points.
+fn overlap_covered(t: &super::cells::FreeTriangle, u: &super::cells::FreeTriangle) -> bool {
+    let discs: Vec<Disc> = (0..3)
+        .map(|k| Disc::new(t.p[k][0], t.p[k][1], t.rad[k]))
+        .chain((0..3).map(|k| Disc::new(u.p[k][0], u.p[k][1], u.rad[k])))
+        .collect();
+    let mut pts: Vec<P2> = Vec::new();
+    for (a, b) in [(t, u), (u, t)] {
+        for v in &a.p {
+            if point_in_closed_triangle(&p2(*v), &b.p) {
+                pts.push(p2(*v));
+            }
+        }
+    }
+    for i in 0..3 {
+        let (a0, a1) = (t.p[i], t.p[(i + 1) % 3]);
+        for j in 0..3 {
+            let (b0, b1) = (u.p[j], u.p[(j + 1) % 3]);
+            let d = [a1[0] - a0[0], a1[1] - a0[1]];
+            let e = [b1[0] - b0[0], b1[1] - b0[1]];
+            let den = d[0] * e[1] - d[1] * e[0];
+            if den == 0.0 {
+                continue;
+            }
+            let w = [b0[0] - a0[0], b0[1] - a0[1]];
+            let s = (w[0] * e[1] - w[1] * e[0]) / den;
+            let r = (w[0] * d[1] - w[1] * d[0]) / den;
+            if (-1e-9..=1.0 + 1e-9).contains(&s) && (-1e-9..=1.0 + 1e-9).contains(&r) {
+                pts.push(P2::new(a0[0] + s * d[0], a0[1] + s * d[1]));
+            }
+        }
+    }
+    !pts.is_empty() && discs.iter().any(|d| pts.iter().all(|p| in_disc(p, d)))
+}
+
 fn strictly_inside_hull(p: &P2, hull: &[[f64; 2]]) -> bool {
     hull.len() >= 3
         && (0..hull.len()).all(|i| orient(&p2(hull[i]), &p2(hull[(i + 1) % hull.len()]), p) > 0.0)
@@ -177,7 +216,7 @@ pub fn check_graph(sol: &SliceSolution) -> Vec<String> {
                 }
                 for u in &fb.triangles {
                     let gb = sol.global_component(b, u.comp);
-                    if ga != gb && overlap_brute(&t.p, &u.p) {
+                    if ga != gb && overlap_brute(&t.p, &u.p) && !overlap_covered(t, u) {
                         problems.push(format!(
                             "slices {a}/{b}: overlapping free triangles {:?} / {:?} in components {ga} / {gb}",
                             t.p, u.p

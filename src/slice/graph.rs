@@ -60,6 +60,61 @@ fn separated_by_edge_of(a: &[[f64; 2]; 3], b: &[[f64; 2]; 3]) -> bool {
 /// Closed counter-clockwise triangles intersect. Exact: two disjoint convex polygons are
 /// separated by the supporting line of an edge of one of them (their Minkowski difference has
 /// only edges parallel to theirs).
+/// The intersection of two counter-clockwise triangles (Sutherland-Hodgman clipping of `a` by
+/// the edges of `b`; float arithmetic, so only approximately the exact intersection).
+fn clip(a: &[[f64; 2]; 3], b: &[[f64; 2]; 3]) -> Vec<[f64; 2]> {
+    let mut poly: Vec<[f64; 2]> = a.to_vec();
+    for i in 0..3 {
+        let (p, q) = (b[i], b[(i + 1) % 3]);
+        let side = |x: [f64; 2]| (q[0] - p[0]) * (x[1] - p[1]) - (q[1] - p[1]) * (x[0] - p[0]);
+        let mut out = Vec::with_capacity(poly.len() + 1);
+        for k in 0..poly.len() {
+            let (c, d) = (poly[k], poly[(k + 1) % poly.len()]);
+            let (sc, sd) = (side(c), side(d));
+            if sc >= 0.0 {
+                out.push(c);
+            }
+            if (sc >= 0.0) != (sd >= 0.0) {
+                let t = sc / (sc - sd);
+                out.push([c[0] + t * (d[0] - c[0]), c[1] + t * (d[1] - c[1])]);
+            }
+        }
+        poly = out;
+        if poly.is_empty() {
+            break;
+        }
+    }
+    poly
+}
+
+/// Whether the common part of two overlapping free triangles of adjacent slices lies inside
+/// one of their six collision discs, with a margin covering the clipping error. Such a part is
+/// in collision at the orientation both slices share (each slice's collision discs stay in
+/// collision over its whole orientation interval), so no free path crosses there and the
+/// triangles need not be joined. `false` when in doubt (empty clip, no single disc).
+pub fn overlap_in_one_disc(t: &FreeTriangle, u: &FreeTriangle) -> bool {
+    let poly = clip(&t.p, &u.p);
+    if poly.is_empty() {
+        return false;
+    }
+    let scale =
+        t.p.iter()
+            .chain(u.p.iter())
+            .map(|v| v[0].abs().max(v[1].abs()))
+            .fold(1.0, f64::max);
+    let margin = 1e-9 * scale;
+    (0..3)
+        .map(|k| (t.p[k], t.rad[k]))
+        .chain((0..3).map(|k| (u.p[k], u.rad[k])))
+        .any(|(c, r)| {
+            let lim = r - margin;
+            lim > 0.0
+                && poly
+                    .iter()
+                    .all(|v| (v[0] - c[0]).powi(2) + (v[1] - c[1]).powi(2) < lim * lim)
+        })
+}
+
 pub fn triangles_overlap(a: &[[f64; 2]; 3], b: &[[f64; 2]; 3]) -> bool {
     !(separated_by_edge_of(a, b) || separated_by_edge_of(b, a))
 }
@@ -229,7 +284,7 @@ pub fn slice_pair_joins(
                 if uf.find(va) == uf.find(vb) {
                     continue;
                 }
-                if triangles_overlap(&t.p, &u.p) {
+                if triangles_overlap(&t.p, &u.p) && !overlap_in_one_disc(t, u) {
                     uf.union(va, vb);
                     joins.push((va, vb));
                 }
@@ -244,6 +299,49 @@ pub fn slice_pair_joins(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn overlap_inside_one_disc_is_certified_by_sampling() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let mut yes = 0;
+        for _ in 0..4000 {
+            let tri = |rng: &mut rand_chacha::ChaCha8Rng| {
+                ccw(FreeTriangle {
+                    p: [0, 1, 2].map(|_| [rng.random_range(0.0..4.0), rng.random_range(0.0..4.0)]),
+                    rad: [0, 1, 2].map(|_| rng.random_range(0.5..3.0)),
+                    comp: 0,
+                })
+            };
+            let (t, u) = (tri(&mut rng), tri(&mut rng));
+            if !triangles_overlap(&t.p, &u.p) || !overlap_in_one_disc(&t, &u) {
+                continue;
+            }
+            yes += 1;
+            // Every sampled point of t inside u lies in one of the six discs.
+            let n = 30;
+            for a in 0..=n {
+                for b in 0..=(n - a) {
+                    let (x, y) = (a as f64 / n as f64, b as f64 / n as f64);
+                    let z = 1.0 - x - y;
+                    let p = [
+                        x * t.p[0][0] + y * t.p[1][0] + z * t.p[2][0],
+                        x * t.p[0][1] + y * t.p[1][1] + z * t.p[2][1],
+                    ];
+                    let in_u = (0..3).all(|k| orient(u.p[k], u.p[(k + 1) % 3], p) >= 0.0);
+                    if !in_u {
+                        continue;
+                    }
+                    let covered = (0..3)
+                        .map(|k| (t.p[k], t.rad[k]))
+                        .chain((0..3).map(|k| (u.p[k], u.rad[k])))
+                        .any(|(c, r)| (p[0] - c[0]).hypot(p[1] - c[1]) < r);
+                    assert!(covered, "{p:?} in the overlap of {t:?} and {u:?} is free");
+                }
+            }
+        }
+        assert!(yes > 100, "{yes}");
+    }
 
     #[test]
     fn hull_core_lies_inside_the_hull() {
