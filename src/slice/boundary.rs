@@ -341,102 +341,122 @@ impl BoundaryPruner {
     }
 
     /// The collision discs of slice `phi` that may touch the boundary of its collision set.
+    /// The rule needs one core radius (the slice method uses it only then); with several, or
+    /// a vanished core, every collision disc is returned.
     pub fn slice_discs(&self, object: &[Disc], phi: f64, shrink: f64) -> Vec<Disc> {
         let layers = Self::layers(object, phi, shrink);
+        if layers.iter().all(|l| l.2 == layers[0].2 && l.2 > 0.0) {
+            return self.slice_discs_equal(object, phi, &layers);
+        }
+        crate::slice::cells::collision_discs(&self.obstacles, object, phi, shrink)
+    }
+
+    /// [`Self::slice_discs`] when every core disc has the same radius `g`. Then whether disc
+    /// `(c, k)` covers a piece of `(j, i)` depends only on the offset `Rot(phi) (Y_k - Y_i)`
+    /// (translate both by `Rot(phi) Y_i`), so each piece tests each distinct offset once (a
+    /// bar of m evenly spaced discs has 2 m - 1 of them, not m^2 pairs).
+    fn slice_discs_equal(
+        &self,
+        object: &[Disc],
+        phi: f64,
+        layers: &[(f64, f64, f64)],
+    ) -> Vec<Disc> {
         let m = layers.len();
-        let mut out = Vec::new();
-        let mut support = vec![0.0; m];
+        let g = layers[0].2;
+        let (sn, cs) = phi.sin_cos();
+        // Distinct object-frame differences Y_k - Y_i (exact), rotated once each.
+        let mut keys: Vec<(u64, u64)> = Vec::new();
+        let mut offs: Vec<(f64, f64)> = Vec::new();
+        let mut index = vec![0usize; m * m];
+        let mut zero = usize::MAX;
+        for i in 0..m {
+            for k in 0..m {
+                let (dx, dy) = (
+                    object[k].x - object[i].x + 0.0,
+                    object[k].y - object[i].y + 0.0,
+                );
+                let key = (dx.to_bits(), dy.to_bits());
+                let at = match keys.iter().position(|&q| q == key) {
+                    Some(a) => a,
+                    None => {
+                        keys.push(key);
+                        offs.push((cs * dx - sn * dy, sn * dx + cs * dy));
+                        keys.len() - 1
+                    }
+                };
+                index[i * m + k] = at;
+                if i == k {
+                    zero = at;
+                }
+            }
+        }
+        // 0: not tested yet, 1: covers, 2: does not.
+        let mut memo = vec![0u8; offs.len()];
         let mut keep = vec![false; m];
+        let mut out = Vec::new();
         for (j, o) in self.obstacles.iter().enumerate() {
             let ps = &self.pieces[self.first[j] as usize..self.first[j + 1] as usize];
             if ps.is_empty() {
                 continue;
             }
-            for (i, k) in keep.iter_mut().enumerate() {
-                *k = layers[i].2 <= 0.0;
-            }
+            keep.fill(false);
+            let rad = o.r + g;
             for p in ps {
-                // Layers lying further out along the piece's normal are the likely cover.
-                for (k, &(lx, ly, g)) in layers.iter().enumerate() {
-                    support[k] = g - (lx * p.nx + ly * p.ny);
-                }
+                memo.fill(0);
                 for i in 0..m {
                     if keep[i] {
                         continue;
                     }
-                    let (qx, qy, rad) = (o.x - layers[i].0, o.y - layers[i].1, o.r + layers[i].2);
-                    let covered = self.piece_covered(p, qx, qy, rad, j, i, &support, &layers);
+                    let covered = (0..m).any(|k| {
+                        let d = index[i * m + k];
+                        if memo[d] == 0 {
+                            let ok =
+                                self.piece_covered_by_offset(p, o, rad, j, offs[d], d == zero, g);
+                            memo[d] = if ok { 1 } else { 2 };
+                        }
+                        memo[d] == 1
+                    });
                     keep[i] = !covered;
                 }
             }
-            for (i, &(lx, ly, g)) in layers.iter().enumerate() {
-                if keep[i] && g > 0.0 {
-                    out.push(Disc::new(o.x - lx, o.y - ly, o.r + g));
+            for (i, &(lx, ly, _)) in layers.iter().enumerate() {
+                if keep[i] {
+                    out.push(Disc::new(o.x - lx, o.y - ly, rad));
                 }
             }
         }
         out
     }
 
-    /// Whether the piece `p` of collision circle `(q, rad)` (obstacle `j`, layer `i`) is
-    /// certainly covered by one disc of a layer further out along its normal or of its own
-    /// layer (tried last: on a straight wall the cover comes from further out).
-    #[allow(clippy::too_many_arguments)]
-    fn piece_covered(
-        &self,
-        p: &Piece,
-        qx: f64,
-        qy: f64,
-        rad: f64,
-        j: usize,
-        i: usize,
-        support: &[f64],
-        layers: &[(f64, f64, f64)],
-    ) -> bool {
-        (0..layers.len()).any(|k| {
-            k != i
-                && support[k] > support[i]
-                && self.piece_covered_by_layer(p, qx, qy, rad, j, i, k, layers)
-        }) || self.piece_covered_by_layer(p, qx, qy, rad, j, i, i, layers)
-            || (0..layers.len()).any(|k| {
-                k != i
-                    && support[k] <= support[i]
-                    && self.piece_covered_by_layer(p, qx, qy, rad, j, i, k, layers)
-            })
-    }
-
-    /// Whether one disc of layer `k` covers the piece `p` of collision circle `(q, rad)` (of
-    /// obstacle `j`, layer `i`) with margin.
+    /// Whether a collision disc at offset `off` covers piece `p` of the circle `(X_j, rad)`
+    /// (both translated by `Rot(phi) Y_i`): some obstacle disc `c` (not `j` itself at offset
+    /// zero) with `B(X_c - off, R_c + g)` containing the arc with margin.
     #[allow(clippy::too_many_arguments)]
     #[inline]
-    fn piece_covered_by_layer(
+    fn piece_covered_by_offset(
         &self,
         p: &Piece,
-        qx: f64,
-        qy: f64,
+        o: &Disc,
         rad: f64,
         j: usize,
-        i: usize,
-        k: usize,
-        layers: &[(f64, f64, f64)],
+        off: (f64, f64),
+        same_layer: bool,
+        g: f64,
     ) -> bool {
-        let (lx, ly, g) = layers[k];
-        let mx = qx + rad * p.nx + lx;
-        let my = qy + rad * p.ny + ly;
+        let mx = o.x + rad * p.nx + off.0;
+        let my = o.y + rad * p.ny + off.1;
         let Some(c) = self.candidate(mx, my) else {
             return false;
         };
-        if c == j && k == i {
+        if same_layer && c == j {
             return false;
         }
         let e = self.obstacles[c];
-        // Quick reject: the cover must contain the piece's middle point.
         let lim = e.r + g - self.tol;
         if (mx - e.x).powi(2) + (my - e.y).powi(2) >= lim * lim {
             return false;
         }
-        let (cx, cy, crad) = (e.x - lx, e.y - ly, e.r + g);
-        arc_inside_disc(qx, qy, rad, &p.u0, &p.u1, cx, cy, crad - self.tol)
+        arc_inside_disc(o.x, o.y, rad, &p.u0, &p.u1, e.x - off.0, e.y - off.1, lim)
     }
 
     /// Whether `(x, y)` lies, with margin, inside a collision disc of slice `phi` (all discs,
