@@ -66,6 +66,22 @@ impl Pose {
 }
 
 /// Rotates a vector by `theta`.
+/// Points of the closed triangle `t` on the barycentric grid of step `1 / n` (vertices,
+/// edges and interior; `(n + 1)(n + 2) / 2` points). For sampling checks.
+pub fn barycentric_grid(t: [[f64; 2]; 3], n: usize) -> impl Iterator<Item = [f64; 2]> {
+    let n = n.max(1);
+    (0..=n).flat_map(move |i| {
+        (0..=(n - i)).map(move |j| {
+            let (a, b) = (i as f64 / n as f64, j as f64 / n as f64);
+            let c = 1.0 - a - b;
+            [
+                a * t[0][0] + b * t[1][0] + c * t[2][0],
+                a * t[0][1] + b * t[1][1] + c * t[2][1],
+            ]
+        })
+    })
+}
+
 pub fn rotate(v: &V2, theta: f64) -> V2 {
     let (s, c) = theta.sin_cos();
     V2::new(c * v.x - s * v.y, s * v.x + c * v.y)

@@ -686,20 +686,8 @@ mod tests {
             let r = [0, 1, 2].map(|_| rng.random_range(0.3..2.5));
             let claim = general_covered(&p, &r, 1e-9);
             // Dense barycentric sampling: a claimed cover must contain every sample.
-            let mut all_in = true;
-            let n = 40;
-            for i in 0..=n {
-                for j in 0..=(n - i) {
-                    let (a, b) = (i as f64 / n as f64, j as f64 / n as f64);
-                    let c = 1.0 - a - b;
-                    let x = [
-                        a * p[0][0] + b * p[1][0] + c * p[2][0],
-                        a * p[0][1] + b * p[1][1] + c * p[2][1],
-                    ];
-                    let inside = (0..3).any(|k| (x[0] - p[k][0]).hypot(x[1] - p[k][1]) < r[k]);
-                    all_in &= inside;
-                }
-            }
+            let all_in = crate::geometry::barycentric_grid(p, 40)
+                .all(|x| (0..3).any(|k| (x[0] - p[k][0]).hypot(x[1] - p[k][1]) < r[k]));
             if claim {
                 covered_count += 1;
                 assert!(all_in, "claimed covered but a sample is free: {p:?} {r:?}");

@@ -7,7 +7,7 @@
 use super::cells::SliceCells;
 use super::solution::SliceSolution;
 use crate::collision::BallModel;
-use crate::geometry::{orient, segments_intersect, Disc, Pose, P2};
+use crate::geometry::{barycentric_grid, orient, segments_intersect, Disc, Pose, P2};
 use crate::method::{Location, Solution};
 use rand::{Rng, SeedableRng};
 
@@ -43,19 +43,12 @@ pub fn check_cells(cells: &SliceCells, samples: usize) -> Vec<String> {
             if cells.triangle_comp[i].is_some() {
                 problems.push(format!("covered triangle {i} has a component"));
             }
-            'outer: for a in 0..=n {
-                for b in 0..=(n - a) {
-                    let (u, v) = (a as f64 / n as f64, b as f64 / n as f64);
-                    let w = 1.0 - u - v;
-                    let p = P2::new(
-                        u * d[0].x + v * d[1].x + w * d[2].x,
-                        u * d[0].y + v * d[1].y + w * d[2].y,
-                    );
-                    if !d.iter().any(|x| in_disc(&p, x)) {
-                        problems.push(format!("covered triangle {i} {d:?}: point {p:?} is free"));
-                        break 'outer;
-                    }
-                }
+            let corners = d.map(|x| [x.x, x.y]);
+            if let Some(p) = barycentric_grid(corners, n)
+                .map(p2)
+                .find(|p| !d.iter().any(|x| in_disc(p, x)))
+            {
+                problems.push(format!("covered triangle {i} {d:?}: point {p:?} is free"));
             }
         } else if cells.triangle_comp[i].is_none() && !cells.void[i] {
             problems.push(format!("free triangle {i} has no component"));
@@ -86,18 +79,34 @@ pub fn check_cells(cells: &SliceCells, samples: usize) -> Vec<String> {
 }
 
 /// Problems with the holes removed from slice `k` (boundary pruning): each witness must lie
-/// outside every triangulated disc and inside the slice's full (unpruned) collision set.
+/// outside every triangulated disc and inside the slice's full (unpruned) collision set, and
+/// every sampled point of a removed triangle inside that collision set.
 pub fn check_holes(sol: &SliceSolution, k: usize) -> Vec<String> {
     let mut problems = Vec::new();
     let Ok(cells) = sol.slice_cells(k) else {
         return vec![format!("slice {k} does not rebuild")];
     };
-    if cells.holes.is_empty() {
+    if !cells.void.iter().any(|&v| v) {
         return problems;
     }
     let sl = sol.partition().slices[k];
     let full =
         super::cells::collision_discs(&sol.obstacles, &sol.object, sl.phi, sol.partition().shrink);
+    // Every sampled point of a void triangle lies in the full collision set.
+    for (i, tri) in cells.triangles.iter().enumerate() {
+        if !cells.void[i] {
+            continue;
+        }
+        let corners = tri.map(|v| [cells.discs[v].x, cells.discs[v].y]);
+        if let Some(q) = barycentric_grid(corners, 8)
+            .map(p2)
+            .find(|q| !full.iter().any(|d| in_disc(q, d)))
+        {
+            problems.push(format!(
+                "slice {k}: void triangle {i} {corners:?} has a free point {q:?}"
+            ));
+        }
+    }
     for w in &cells.holes {
         let p = P2::new(w[0], w[1]);
         if let Some(d) = cells.discs.iter().find(|d| in_disc(&p, d)) {

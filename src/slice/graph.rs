@@ -319,25 +319,16 @@ mod tests {
             }
             yes += 1;
             // Every sampled point of t inside u lies in one of the six discs.
-            let n = 30;
-            for a in 0..=n {
-                for b in 0..=(n - a) {
-                    let (x, y) = (a as f64 / n as f64, b as f64 / n as f64);
-                    let z = 1.0 - x - y;
-                    let p = [
-                        x * t.p[0][0] + y * t.p[1][0] + z * t.p[2][0],
-                        x * t.p[0][1] + y * t.p[1][1] + z * t.p[2][1],
-                    ];
-                    let in_u = (0..3).all(|k| orient(u.p[k], u.p[(k + 1) % 3], p) >= 0.0);
-                    if !in_u {
-                        continue;
-                    }
-                    let covered = (0..3)
-                        .map(|k| (t.p[k], t.rad[k]))
-                        .chain((0..3).map(|k| (u.p[k], u.rad[k])))
-                        .any(|(c, r)| (p[0] - c[0]).hypot(p[1] - c[1]) < r);
-                    assert!(covered, "{p:?} in the overlap of {t:?} and {u:?} is free");
+            for p in crate::geometry::barycentric_grid(t.p, 30) {
+                let in_u = (0..3).all(|k| orient(u.p[k], u.p[(k + 1) % 3], p) >= 0.0);
+                if !in_u {
+                    continue;
                 }
+                let covered = (0..3)
+                    .map(|k| (t.p[k], t.rad[k]))
+                    .chain((0..3).map(|k| (u.p[k], u.rad[k])))
+                    .any(|(c, r)| (p[0] - c[0]).hypot(p[1] - c[1]) < r);
+                assert!(covered, "{p:?} in the overlap of {t:?} and {u:?} is free");
             }
         }
         assert!(yes > 100, "{yes}");
