@@ -390,6 +390,20 @@ impl BoundaryPruner {
                 }
             }
         }
+        // Each layer tries its offsets nearest first: the nearest layers cover most pieces,
+        // and their memoised answers then serve the other layers. The zero offset (the
+        // piece's own layer) is left out: the pieces are arcs exposed in that very layer's
+        // union, so no disc of it contains one (leaving a test out only keeps more discs).
+        let order: Vec<Vec<usize>> = (0..m)
+            .map(|i| {
+                let mut ks: Vec<usize> = (0..m).filter(|&k| index[i * m + k] != zero).collect();
+                ks.sort_by(|&a, &b| {
+                    let (oa, ob) = (offs[index[i * m + a]], offs[index[i * m + b]]);
+                    (oa.0 * oa.0 + oa.1 * oa.1).total_cmp(&(ob.0 * ob.0 + ob.1 * ob.1))
+                });
+                ks.into_iter().map(|k| index[i * m + k]).collect()
+            })
+            .collect();
         // 0: not tested yet, 1: covers, 2: does not.
         let mut memo = vec![0u8; offs.len()];
         let mut keep = vec![false; m];
@@ -407,11 +421,9 @@ impl BoundaryPruner {
                     if keep[i] {
                         continue;
                     }
-                    let covered = (0..m).any(|k| {
-                        let d = index[i * m + k];
+                    let covered = order[i].iter().any(|&d| {
                         if memo[d] == 0 {
-                            let ok =
-                                self.piece_covered_by_offset(p, o, rad, j, offs[d], d == zero, g);
+                            let ok = self.piece_covered_by_offset(p, o, rad, offs[d], g);
                             memo[d] = if ok { 1 } else { 2 };
                         }
                         memo[d] == 1
@@ -428,19 +440,16 @@ impl BoundaryPruner {
         out
     }
 
-    /// Whether a collision disc at offset `off` covers piece `p` of the circle `(X_j, rad)`
-    /// (both translated by `Rot(phi) Y_i`): some obstacle disc `c` (not `j` itself at offset
-    /// zero) with `B(X_c - off, R_c + g)` containing the arc with margin.
-    #[allow(clippy::too_many_arguments)]
+    /// Whether a collision disc at the non-zero offset `off` covers piece `p` of the circle
+    /// `(X_j, rad)` (both translated by `Rot(phi) Y_i`): some obstacle disc `c` with
+    /// `B(X_c - off, R_c + g)` containing the arc with margin.
     #[inline]
     fn piece_covered_by_offset(
         &self,
         p: &Piece,
         o: &Disc,
         rad: f64,
-        j: usize,
         off: (f64, f64),
-        same_layer: bool,
         g: f64,
     ) -> bool {
         let mx = o.x + rad * p.nx + off.0;
@@ -448,9 +457,6 @@ impl BoundaryPruner {
         let Some(c) = self.candidate(mx, my) else {
             return false;
         };
-        if same_layer && c == j {
-            return false;
-        }
         let e = self.obstacles[c];
         let lim = e.r + g - self.tol;
         if (mx - e.x).powi(2) + (my - e.y).powi(2) >= lim * lim {
