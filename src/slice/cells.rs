@@ -311,6 +311,9 @@ pub(crate) struct Built {
     pub tri: DelaunayTriangulation<SliceVertex>,
     pub covered: Vec<bool>,
     pub blocked: Vec<bool>,
+    /// Edges blocked with the loose tolerance `LOOSE * tol` (discs `4 tol` larger): those
+    /// that differ from `blocked` were decided by the tolerance.
+    pub blocked_loose: Vec<bool>,
     /// Component per face index (0 = outer face), `u32::MAX` for covered triangles, [`VOID`]
     /// for triangles of removed holes.
     pub comp: Vec<u32>,
@@ -325,15 +328,21 @@ pub(crate) struct Built {
 /// Component mark of a free triangle removed as part of a hole inside the collision set.
 pub const VOID: u32 = u32::MAX - 1;
 
+/// The loose tolerance of the hole test, as a multiple of `tol` (negative: discs enlarged).
+const LOOSE: f64 = -4.0;
+
 pub(crate) fn build_cells(discs: Vec<Disc>, tol: f64) -> Result<Built> {
     let (tri, centres) = triangulate(discs)?;
     let ne = tri.num_undirected_edges();
     let mut blocked = vec![false; ne];
+    let mut blocked_loose = vec![false; ne];
     for e in tri.undirected_edges() {
         let [a, b] = e.vertices();
         let (a, b) = (a.data(), b.data());
-        blocked[e.fix().index()] =
-            edge_blocked([a.pos.x, a.pos.y], a.rad, [b.pos.x, b.pos.y], b.rad, tol);
+        let (pa, pb) = ([a.pos.x, a.pos.y], [b.pos.x, b.pos.y]);
+        let i = e.fix().index();
+        blocked[i] = edge_blocked(pa, a.rad, pb, b.rad, tol);
+        blocked_loose[i] = blocked[i] || edge_blocked(pa, a.rad, pb, b.rad, LOOSE * tol);
     }
     let nf = tri.num_all_faces();
     let mut covered = vec![false; nf];
@@ -380,6 +389,7 @@ pub(crate) fn build_cells(discs: Vec<Disc>, tol: f64) -> Result<Built> {
         tri,
         covered,
         blocked,
+        blocked_loose,
         comp,
         n_comps,
         centres,
@@ -444,18 +454,22 @@ impl Built {
                 continue;
             }
             let v = f.positions();
-            if !maybe_free[c] {
-                let d2 = |a: spade::Point2<f64>, b: spade::Point2<f64>| {
-                    (a.x - b.x).powi(2) + (a.y - b.y).powi(2)
-                };
-                let (a2, b2, c2) = (d2(v[1], v[2]), d2(v[2], v[0]), d2(v[0], v[1]));
-                let slack = 1.0 + 1e-9;
-                let acute =
-                    a2 <= (b2 + c2) * slack && b2 <= (a2 + c2) * slack && c2 <= (a2 + b2) * slack;
-                let o =
-                    (v[1].x - v[0].x) * (v[2].y - v[0].y) - (v[1].y - v[0].y) * (v[2].x - v[0].x);
-                let big = a2 * b2 * c2 >= 4.0 * o * o * rad * rad * (1.0 - 1e-9);
-                maybe_free[c] = acute && big;
+            let d2 = |a: spade::Point2<f64>, b: spade::Point2<f64>| {
+                (a.x - b.x).powi(2) + (a.y - b.y).powi(2)
+            };
+            let (a2, b2, c2) = (d2(v[1], v[2]), d2(v[2], v[0]), d2(v[0], v[1]));
+            let slack = 1.0 + 1e-9;
+            let acute =
+                a2 <= (b2 + c2) * slack && b2 <= (a2 + c2) * slack && c2 <= (a2 + b2) * slack;
+            let o = (v[1].x - v[0].x) * (v[2].y - v[0].y) - (v[1].y - v[0].y) * (v[2].x - v[0].x);
+            // circumradius^2 = num / den.
+            let (num, den) = (a2 * b2 * c2, 4.0 * o * o * (1.0 - 1e-9));
+            maybe_free[c] |= acute && num >= den * rad * rad;
+            // A witness must be the circumcentre inside its triangle (acute) and farther than
+            // `lim` from the vertices: faces that clearly fail are skipped (skipping a
+            // candidate only keeps more components).
+            if !(acute && num > den * lim * lim) {
+                continue;
             }
             let w = f.circumcenter();
             let inside = (0..3).all(|k| {
@@ -478,27 +492,24 @@ impl Built {
         }
         // Keep hole candidates with a tolerance-decided edge or triangle.
         if state.contains(&2) {
-            let loose = -4.0 * tol;
             for f in self.tri.inner_faces() {
                 let i = f.fix().index();
                 if self.covered[i] || state[self.comp[i] as usize] != 2 {
                     continue;
                 }
-                let v = f.vertices();
-                let p = [0, 1, 2].map(|k| [v[k].data().pos.x, v[k].data().pos.y]);
-                let r = [0, 1, 2].map(|k| v[k].data().rad);
                 let mut doubtful = false;
                 let mut unblocked_loose = 0;
                 for e in f.adjacent_edges() {
-                    let ue = e.as_undirected();
-                    let [a, b] = ue.vertices();
-                    let (a, b) = (a.data(), b.data());
-                    let loose_blocked =
-                        edge_blocked([a.pos.x, a.pos.y], a.rad, [b.pos.x, b.pos.y], b.rad, loose);
-                    doubtful |= loose_blocked != self.blocked[ue.fix().index()];
-                    unblocked_loose += usize::from(!loose_blocked);
+                    let k = e.as_undirected().fix().index();
+                    doubtful |= self.blocked_loose[k] != self.blocked[k];
+                    unblocked_loose += usize::from(!self.blocked_loose[k]);
                 }
-                doubtful |= cell_covered(&p, &r, unblocked_loose, loose);
+                if !doubtful && unblocked_loose <= 1 {
+                    let v = f.vertices();
+                    let p = [0, 1, 2].map(|k| [v[k].data().pos.x, v[k].data().pos.y]);
+                    let r = [0, 1, 2].map(|k| v[k].data().rad);
+                    doubtful = cell_covered(&p, &r, unblocked_loose, LOOSE * tol);
+                }
                 if doubtful {
                     state[self.comp[i] as usize] = 1;
                 }

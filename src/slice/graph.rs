@@ -8,6 +8,7 @@ use super::cells::{FreeTriangle, SliceFree};
 use robust::{orient2d, Coord};
 use rstar::primitives::{GeomWithData, Rectangle};
 use rstar::{RTree, AABB};
+use std::sync::OnceLock;
 
 /// An R-tree entry: a free triangle's bounding box and its index in the slice.
 pub type TriEntry = GeomWithData<Rectangle<[f64; 2]>, u32>;
@@ -216,6 +217,9 @@ pub fn ccw(mut t: FreeTriangle) -> FreeTriangle {
     t
 }
 
+/// Above this many components, a slice's component boxes are not used to skip queries.
+const FEW_COMPONENTS: usize = 32;
+
 struct Local {
     parent: Vec<u32>,
 }
@@ -245,9 +249,8 @@ impl Local {
 /// of slices) are skipped.
 pub fn slice_pair_joins(
     k: &SliceFree,
-    tree_k: &RTree<TriEntry>,
     l: &SliceFree,
-    tree_l: &RTree<TriEntry>,
+    tree_l: &OnceLock<RTree<TriEntry>>,
 ) -> Vec<(u32, u32)> {
     let nk = k.n_comps;
     let nl = l.n_comps;
@@ -259,40 +262,65 @@ pub fn slice_pair_joins(
     uf.union(0, inf);
     uf.union(nk, inf);
     let mut joins = Vec::new();
-    // One direction: triangles of `a` against triangles and outer face of `b`.
-    let mut sweep = |a: &SliceFree,
-                     oa: u32,
-                     b: &SliceFree,
-                     tree_b: &RTree<TriEntry>,
-                     ob: u32,
-                     uf: &mut Local,
-                     check_triangles: bool| {
+    // Bounding boxes of the components of a slice with few of them: a triangle whose box
+    // meets only components already joined with its own needs no R-tree query.
+    let comp_boxes = |s: &SliceFree| -> Option<Vec<([f64; 2], [f64; 2])>> {
+        if s.n_comps as usize > FEW_COMPONENTS {
+            return None;
+        }
+        let mut b = vec![([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]); s.n_comps as usize];
+        for t in &s.triangles {
+            let (lo, hi) = tri_box(&t.p);
+            let e = &mut b[t.comp as usize];
+            e.0 = [e.0[0].min(lo[0]), e.0[1].min(lo[1])];
+            e.1 = [e.1[0].max(hi[0]), e.1[1].max(hi[1])];
+        }
+        Some(b)
+    };
+    let boxes_l = comp_boxes(l);
+    // Triangles of one slice that meet the outer region of the other join infinity.
+    let mut outer = |a: &SliceFree, oa: u32, b: &SliceFree, uf: &mut Local| {
         for t in &a.triangles {
             let va = oa + t.comp;
             if uf.find(va) != uf.find(inf) && !inside_open_hull_fast(&t.p, &b.hull, &b.hull_core) {
                 uf.union(va, inf);
                 joins.push((va, inf));
             }
-            if !check_triangles {
-                continue;
-            }
-            let (lo, hi) = tri_box(&t.p);
-            let env = AABB::from_corners(lo, hi);
-            for e in tree_b.locate_in_envelope_intersecting(&env) {
-                let u = &b.triangles[e.data as usize];
-                let vb = ob + u.comp;
-                if uf.find(va) == uf.find(vb) {
-                    continue;
-                }
-                if triangles_overlap(&t.p, &u.p) && !overlap_in_one_disc(t, u) {
-                    uf.union(va, vb);
-                    joins.push((va, vb));
-                }
-            }
         }
     };
-    sweep(k, 0, l, tree_l, nk, &mut uf, true);
-    sweep(l, nk, k, tree_k, 0, &mut uf, false);
+    outer(k, 0, l, &mut uf);
+    outer(l, nk, k, &mut uf);
+    // Triangles of k against the triangles of l.
+    for t in &k.triangles {
+        let va = t.comp;
+        let (lo, hi) = tri_box(&t.p);
+        if let Some(boxes) = &boxes_l {
+            let root = uf.find(va);
+            let open = boxes.iter().enumerate().any(|(cb, (blo, bhi))| {
+                blo[0] <= hi[0]
+                    && lo[0] <= bhi[0]
+                    && blo[1] <= hi[1]
+                    && lo[1] <= bhi[1]
+                    && uf.find(nk + cb as u32) != root
+            });
+            if !open {
+                continue;
+            }
+        }
+        let env = AABB::from_corners(lo, hi);
+        let tree = tree_l.get_or_init(|| triangle_tree(l));
+        for e in tree.locate_in_envelope_intersecting(&env) {
+            let u = &l.triangles[e.data as usize];
+            let vb = nk + u.comp;
+            if uf.find(va) == uf.find(vb) {
+                continue;
+            }
+            if triangles_overlap(&t.p, &u.p) && !overlap_in_one_disc(t, u) {
+                uf.union(va, vb);
+                joins.push((va, vb));
+            }
+        }
+    }
     joins
 }
 

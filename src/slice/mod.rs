@@ -424,7 +424,7 @@ impl SlicePrepared {
         let pruner = Pruner::new(st, obstacles, object);
         let grid_ms = tg.elapsed().as_secs_f64() * 1e3;
         let t0 = Instant::now();
-        let built: Vec<Result<(SliceFree, _)>> = pool.install(|| {
+        let built: Vec<Result<SliceFree>> = pool.install(|| {
             st.partition
                 .slices
                 .par_iter()
@@ -435,18 +435,13 @@ impl SlicePrepared {
                     for t in free.triangles.iter_mut() {
                         *t = graph::ccw(*t);
                     }
-                    let tree = graph::triangle_tree(&free);
-                    Ok((free, tree))
+                    Ok(free)
                 })
                 .collect()
         });
-        let mut slices = Vec::with_capacity(built.len());
-        let mut trees = Vec::with_capacity(built.len());
-        for b in built {
-            let (f, t) = b?;
-            slices.push(f);
-            trees.push(t);
-        }
+        let slices = built.into_iter().collect::<Result<Vec<SliceFree>>>()?;
+        // Each slice's R-tree of free triangles is built when first queried.
+        let trees: Vec<OnceLock<_>> = slices.iter().map(|_| OnceLock::new()).collect();
         let slices_ms = t0.elapsed().as_secs_f64() * 1e3;
 
         let t1 = Instant::now();
@@ -473,7 +468,7 @@ impl SlicePrepared {
                             offsets[l] + (v - nk) as usize
                         }
                     };
-                    graph::slice_pair_joins(&slices[k], &trees[k], &slices[l], &trees[l])
+                    graph::slice_pair_joins(&slices[k], &slices[l], &trees[l])
                         .into_iter()
                         .map(|(a, b)| (to_global(a), to_global(b)))
                         .collect()

@@ -2,7 +2,7 @@
 //! per-slice views for rendering and checking.
 
 use super::cells::{merge_duplicates, SliceCells, SliceFree};
-use super::graph::{orient, TriEntry};
+use super::graph::{orient, triangle_tree, TriEntry};
 use super::partition::Partition;
 use super::volume::SliceGeometry;
 use crate::collision::BallModel;
@@ -17,7 +17,8 @@ use std::sync::OnceLock;
 pub struct SliceSolution {
     pub(crate) partition: Partition,
     pub(crate) slices: Vec<SliceFree>,
-    pub(crate) trees: Vec<RTree<TriEntry>>,
+    /// Per slice, the R-tree of its free triangles, built on first use.
+    pub(crate) trees: Vec<OnceLock<RTree<TriEntry>>>,
     /// Global component of slice k's local component c: `global[offsets[k] + c]`.
     pub(crate) offsets: Vec<usize>,
     pub(crate) global: Vec<usize>,
@@ -144,7 +145,8 @@ impl SliceSolution {
         let free = &self.slices[k];
         let env = AABB::from_point(p);
         let mut found = None;
-        for e in self.trees[k].locate_in_envelope_intersecting(&env) {
+        let tree = self.trees[k].get_or_init(|| triangle_tree(free));
+        for e in tree.locate_in_envelope_intersecting(&env) {
             let t = &free.triangles[e.data as usize];
             // Inside one of the triangle's collision discs (with margin): certain collision.
             let margin = 0.25 * self.tol;
