@@ -1,8 +1,15 @@
-//! The slice method's whole build against the floor it cannot beat without pruning: a bare
-//! spade bulk load of the same slice centres. Scene: `paper:R=4` when the family loads, else a
-//! built-in three-room scene of explicit discs. eps = 0.30 r, one thread.
+//! The slice method's whole solve against two floors: a bare spade bulk load of the slice
+//! centres it triangulates (after pruning), and of all collision centres (the floor it cannot
+//! beat without pruning). Scene: `paper:R=4` when the family loads, else a built-in three-room
+//! scene of explicit discs. eps = 0.30 r, one thread. "Whole solve" is what
+//! `cagebench solve --no-volumes` times: preparation, build, and every probe's cage query.
+//!
+//! After the criterion groups, the bench alternates one solve and one pruned-centre bulk load
+//! for `RATIO_PAIRS` pairs and prints the medians and their ratio: on a machine whose speed
+//! drifts, this ratio is steadier than one taken from two groups measured seconds apart.
 
 use cagebench::geometry::Disc;
+use cagebench::method::{cage_verdict, CageVerdict, Solution};
 use cagebench::scene::{
     CoverSettings, DesignedTruth, Object, Obstacles, ReferencePoint, Scene, SceneSource,
 };
@@ -11,6 +18,10 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use spade::{DelaunayTriangulation, Point2, Triangulation};
 use std::collections::BTreeMap;
 use std::hint::black_box;
+use std::time::Instant;
+
+/// Alternated (solve, bulk load) pairs of the ratio measurement.
+const RATIO_PAIRS: usize = 41;
 
 /// Three rooms in a row behind walls of overlapping discs, with narrow doors.
 fn fallback_scene() -> Scene {
@@ -71,6 +82,26 @@ fn bulk_load(discs: &[Vec<Disc>]) -> usize {
         .sum()
 }
 
+/// One whole solve: prepare, build, locate every probe and give its cage verdict.
+fn solve(scene: &Scene, given: &BTreeMap<String, String>) -> usize {
+    let p = SlicePrepared::new(scene, given).expect("prepare");
+    let sol = p.build_solution(1).expect("build");
+    let caged = scene
+        .probes
+        .iter()
+        .filter(|pr| {
+            let loc = sol.locate(&pr.pose);
+            cage_verdict(&sol, loc) == CageVerdict::Caged
+        })
+        .count();
+    sol.component_count() + caged
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(|a, b| a.total_cmp(b));
+    v[v.len() / 2]
+}
+
 fn bench(c: &mut Criterion) {
     let scene = cagebench::families::load_scene("paper:R=4").unwrap_or_else(|_| fallback_scene());
     let name = scene.name.clone();
@@ -94,12 +125,7 @@ fn bench(c: &mut Criterion) {
 
     let mut g = c.benchmark_group(format!("slice/{name}/eps0.30/1thread"));
     g.sample_size(20);
-    g.bench_function("build", |b| {
-        b.iter(|| {
-            let p = SlicePrepared::new(&scene, &given).expect("prepare");
-            black_box(p.build_solution(1).expect("build").component_count())
-        })
-    });
+    g.bench_function("build", |b| b.iter(|| black_box(solve(&scene, &given))));
     g.bench_function("build_unpruned", |b| {
         b.iter(|| {
             let p = SlicePrepared::new(&scene, &unpruned_given).expect("prepare");
@@ -113,6 +139,22 @@ fn bench(c: &mut Criterion) {
         b.iter(|| black_box(bulk_load(&pruned)))
     });
     g.finish();
+
+    let (mut ts, mut tf) = (Vec::new(), Vec::new());
+    for _ in 0..RATIO_PAIRS {
+        let t = Instant::now();
+        black_box(solve(&scene, &given));
+        ts.push(t.elapsed().as_secs_f64() * 1e3);
+        let t = Instant::now();
+        black_box(bulk_load(&pruned));
+        tf.push(t.elapsed().as_secs_f64() * 1e3);
+    }
+    let (ms, mf) = (median(&mut ts), median(&mut tf));
+    eprintln!(
+        "{name}: alternated {RATIO_PAIRS} pairs: solve median {ms:.2} ms, pruned-centre bulk load \
+         median {mf:.2} ms, ratio {:.2}",
+        ms / mf
+    );
 }
 
 criterion_group!(benches, bench);
