@@ -59,6 +59,30 @@ impl BallModel {
         best
     }
 
+    /// Whether some obstacle disc `j` has `|c - X_j| - r - R_j <= a` (`strict`: `< a`), that
+    /// is whether [`Self::disc_signed_distance`] is at most (below) `a`, decided exactly as
+    /// that comparison would. Only obstacle centres within `a + r + R_max` (with a relative
+    /// margin against rounding) can qualify; rstar's non-allocating `locate_within_distance`
+    /// visits them, and the search stops at the first that does.
+    pub fn disc_reaches(&self, c: &P2, r: f64, a: f64, strict: bool) -> bool {
+        let reach = (a + r + self.max_obstacle_r) * (1.0 + 1e-9) + 1e-300;
+        if reach < 0.0 {
+            // |c - X_j| - r - R_j >= -r - R_max > a for every obstacle.
+            return false;
+        }
+        self.tree
+            .locate_within_distance([c.x, c.y], reach * reach)
+            .any(|e| {
+                let d = self.obstacles[e.data];
+                let v = ((d.x - c.x).powi(2) + (d.y - c.y).powi(2)).sqrt() - r - d.r;
+                if strict {
+                    v < a
+                } else {
+                    v <= a
+                }
+            })
+    }
+
     /// Signed distance of the object at `pose`: positive separation, negative penetration.
     pub fn signed_distance(&self, pose: &Pose) -> f64 {
         self.object
@@ -77,6 +101,23 @@ impl BallModel {
 mod tests {
     use super::*;
 
+    /// A seeded uniform [0, 1) sequence (64-bit LCG).
+    fn lcg(mut s: u64) -> impl FnMut() -> f64 {
+        move || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((s >> 11) as f64) / ((1u64 << 53) as f64)
+        }
+    }
+
+    /// `n` discs with centres in [0, 100]^2 and radii in [0.5, 0.5 + spread).
+    fn random_discs(rnd: &mut impl FnMut() -> f64, n: usize, spread: f64) -> Vec<Disc> {
+        (0..n)
+            .map(|_| Disc::new(rnd() * 100.0, rnd() * 100.0, 0.5 + rnd() * spread))
+            .collect()
+    }
+
     fn brute(obst: &[Disc], obj: &[Disc], pose: &Pose) -> f64 {
         let mut best = f64::INFINITY;
         for o in obj {
@@ -89,6 +130,29 @@ mod tests {
     }
 
     #[test]
+    fn threshold_queries_decide_like_the_full_query() {
+        let mut rnd = lcg(7);
+        let obst = random_discs(&mut rnd, 300, 4.0);
+        let m = BallModel::from_discs(obst, vec![]);
+        let (mut yes, mut no) = (0, 0);
+        for k in 0..4000 {
+            let c = P2::new(rnd() * 110.0 - 5.0, rnd() * 110.0 - 5.0);
+            let r = rnd() * 5.0;
+            let full = m.disc_signed_distance(&c, r);
+            // Every fourth threshold is the distance itself (ties decide the strictness).
+            let a = if k % 4 == 0 { full } else { rnd() * 12.0 - 6.0 };
+            assert_eq!(m.disc_reaches(&c, r, a, false), full <= a, "{c:?} {r} {a}");
+            assert_eq!(m.disc_reaches(&c, r, a, true), full < a, "{c:?} {r} {a}");
+            if full <= a {
+                yes += 1;
+            } else {
+                no += 1;
+            }
+        }
+        assert!(yes > 300 && no > 300, "{yes} {no}");
+    }
+
+    #[test]
     fn empty_obstacles_are_infinitely_far() {
         let m = BallModel::from_discs(vec![], vec![Disc::new(0.0, 0.0, 1.0)]);
         assert_eq!(m.signed_distance(&Pose::new(0.0, 0.0, 0.0)), f64::INFINITY);
@@ -96,16 +160,8 @@ mod tests {
 
     #[test]
     fn matches_brute_force_with_unequal_radii() {
-        let mut s = 99u64;
-        let mut rnd = || {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((s >> 11) as f64) / ((1u64 << 53) as f64)
-        };
-        let obst: Vec<Disc> = (0..200)
-            .map(|_| Disc::new(rnd() * 100.0, rnd() * 100.0, 0.5 + rnd() * 6.0))
-            .collect();
+        let mut rnd = lcg(99);
+        let obst = random_discs(&mut rnd, 200, 6.0);
         let obj = vec![
             Disc::new(-3.0, 0.0, 1.0),
             Disc::new(0.0, 0.0, 1.5),

@@ -167,7 +167,11 @@ fn exposed_arcs(discs: &[Disc], i: usize, neighbours: &[u32]) -> Vec<(f64, f64)>
             continue;
         }
         // mid is in [-pi, pi] and half in (0, pi]: one turn brings lo into [0, 2 pi).
-        let lo = if mid - half < 0.0 { mid - half + TAU } else { mid - half };
+        let lo = if mid - half < 0.0 {
+            mid - half + TAU
+        } else {
+            mid - half
+        };
         let hi = lo + 2.0 * half;
         if hi > TAU {
             covered.push((lo, TAU));

@@ -59,12 +59,13 @@ impl SliceGeometry<'_> {
         let (s, co) = self.phi.sin_cos();
         let mut it = self.object.iter().map(|d| {
             let p = P2::new(c.x + co * d.x - s * d.y, c.y + s * d.x + co * d.y);
-            self.ball.disc_signed_distance(&p, d.r + grow(d))
+            (p, d.r + grow(d))
         });
         if all {
-            it.all(|x| x >= at_least)
+            // Every disc's signed distance >= at_least: no obstacle below it.
+            it.all(|(p, r)| !self.ball.disc_reaches(&p, r, at_least, true))
         } else {
-            it.any(|x| x <= at_least)
+            it.any(|(p, r)| self.ball.disc_reaches(&p, r, at_least, false))
         }
     }
 
