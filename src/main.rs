@@ -52,7 +52,7 @@ struct MethodArgs {
     /// Method parameter KEY=VALUE (repeatable; see `cagebench methods`).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     set: Vec<String>,
-    /// Threads the build may use.
+    /// Threads the build (and the volume bounds, one component per thread) may use.
     #[arg(long, default_value_t = 1)]
     threads: usize,
 }

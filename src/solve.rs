@@ -6,6 +6,7 @@ use crate::method::{
     cage_verdict, pair_verdict, CageVerdict, Location, Method, PairVerdict, Params, Solution,
 };
 use crate::scene::Scene;
+use rayon::prelude::*;
 use serde::Serialize;
 use std::collections::{BTreeMap, BTreeSet};
 use std::time::Instant;
@@ -163,24 +164,32 @@ pub fn solve(
         }
     }
     let t3 = Instant::now();
-    let components: Vec<ComponentReport> = by_component
-        .iter()
-        .map(|(&id, names)| {
-            let bounded = solution.component(id).bounded;
-            let vb = if bounded && options.volumes {
-                solution.volume_bounds(id)
-            } else {
-                None
-            };
-            ComponentReport {
-                id,
-                bounded,
-                probes: names.clone(),
-                volume_upper: vb.map(|v| v.upper),
-                volume_lower: vb.map(|v| v.lower),
-            }
-        })
-        .collect();
+    // Components' volume bounds are independent: one per worker of the build's thread count.
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(options.threads.max(1))
+        .build()
+        .map_err(|e| Error::Other(format!("cannot start {} threads: {e}", options.threads)))?;
+    let entries: Vec<(&usize, &Vec<String>)> = by_component.iter().collect();
+    let components: Vec<ComponentReport> = pool.install(|| {
+        entries
+            .par_iter()
+            .map(|&(&id, names)| {
+                let bounded = solution.component(id).bounded;
+                let vb = if bounded && options.volumes {
+                    solution.volume_bounds(id)
+                } else {
+                    None
+                };
+                ComponentReport {
+                    id,
+                    bounded,
+                    probes: names.clone(),
+                    volume_upper: vb.map(|v| v.upper),
+                    volume_lower: vb.map(|v| v.lower),
+                }
+            })
+            .collect()
+    });
     let volume_ms = ms(t3);
     let found: BTreeSet<usize> = by_component.keys().copied().collect();
 
