@@ -165,10 +165,7 @@ pub fn solve(
     }
     let t3 = Instant::now();
     // Components' volume bounds are independent: one per worker of the build's thread count.
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(options.threads.max(1))
-        .build()
-        .map_err(|e| Error::Other(format!("cannot start {} threads: {e}", options.threads)))?;
+    let pool = crate::method::thread_pool(options.threads, "volume bounds")?;
     let entries: Vec<(&usize, &Vec<String>)> = by_component.iter().collect();
     let components: Vec<ComponentReport> = pool.install(|| {
         entries

@@ -250,10 +250,7 @@ impl PreparedCells {
 
     /// [`Prepared::build`] with the concrete type.
     pub fn build_cells(self, threads: usize) -> Result<CellSolution> {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads.max(1))
-            .build()
-            .map_err(|e| Error::Other(format!("cells: cannot start {threads} threads: {e}")))?;
+        let pool = crate::method::thread_pool(threads, "cells")?;
         let PreparedCells {
             scene_name,
             params,

@@ -261,10 +261,7 @@ impl McCarthyPrepared {
 
     /// The timed build, returning the concrete solution.
     pub fn build_solution(self, threads: usize) -> Result<McCarthySolution> {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads.max(1))
-            .build()
-            .map_err(|e| Error::Other(format!("mccarthy: cannot start {threads} threads: {e}")))?;
+        let pool = crate::method::thread_pool(threads, "mccarthy")?;
         pool.install(|| self.build_in_pool())
     }
 

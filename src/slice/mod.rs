@@ -412,10 +412,7 @@ impl SlicePrepared {
 
     /// The timed build, returning the concrete solution.
     pub fn build_solution(self, threads: usize) -> Result<SliceSolution> {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads.max(1))
-            .build()
-            .map_err(|e| Error::Other(format!("slice: cannot start {threads} threads: {e}")))?;
+        let pool = crate::method::thread_pool(threads, "slice")?;
         let st = &self.settings;
         let tol = st.tol;
         let (obstacles, object) = (&self.obstacles, &self.object);
