@@ -176,7 +176,10 @@ fn extra_specs() -> Vec<&'static str> {
 #[test]
 fn every_family_builds_with_defaults() {
     let names: Vec<&str> = families().iter().map(|f| f.name()).collect();
-    assert_eq!(names, ["paper", "ring", "corridor", "ladder", "maze"]);
+    assert_eq!(
+        names,
+        ["paper", "ring", "corridor", "ladder", "maze", "slot"]
+    );
     for s in defaults() {
         assert!(!s.obstacles.discs.is_empty(), "{}", s.name);
         assert!(!s.probes.is_empty(), "{}", s.name);
@@ -271,8 +274,9 @@ fn probes_are_free_and_inside_the_bounds() {
                 s.name,
                 p.name
             );
+            // Discs-only families (`slot`): the ball model is the real geometry.
             assert!(
-                clearance(s, &p.pose) > 0.0,
+                s.object.polygon.is_none() || clearance(s, &p.pose) > 0.0,
                 "{} {}: polygons",
                 s.name,
                 p.name
@@ -308,8 +312,11 @@ fn every_cover_disc_lies_strictly_inside_its_polygon() {
             k += count;
         }
         assert_eq!(k, s.obstacles.discs.len(), "{}", s.name);
-        // Object discs inside the object polygon.
-        let op = s.object.polygon.as_ref().unwrap().vertices().to_vec();
+        // Object discs inside the object polygon (discs-only families have none).
+        let Some(op) = s.object.polygon.as_ref().map(|p| p.vertices().to_vec()) else {
+            assert!(s.obstacles.polygons.is_empty(), "{}", s.name);
+            continue;
+        };
         for d in &s.object.discs {
             assert!(inside(&op, &d.center()));
             assert!(edges(&op).all(|(a, b)| seg_dist(&d.center(), &a, &b) > d.r));

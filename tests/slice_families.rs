@@ -83,6 +83,7 @@ fn paper_scene_passes_the_checker() {
         problems.extend(check::check_cells(&sol.slice_cells(k).unwrap(), 12));
         problems.extend(check::check_holes(&sol, k));
     }
+    let tol = SliceMethod::settings(&scene, &BTreeMap::new()).unwrap().tol;
     problems.extend(check::check_collisions(
         &sol,
         &scene.obstacles.discs,
@@ -90,6 +91,7 @@ fn paper_scene_passes_the_checker() {
         scene.bounds.to_array(),
         2000,
         3,
+        tol,
     ));
     assert!(
         problems.is_empty(),

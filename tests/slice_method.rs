@@ -3,10 +3,8 @@
 
 use cagebench::geometry::{Disc, Pose};
 use cagebench::method::{cage_verdict, pair_verdict, CageVerdict, Location, PairVerdict, Solution};
-use cagebench::scene::{
-    CoverSettings, DesignedTruth, Object, Obstacles, Probe, ReferencePoint, Scene, SceneSource,
-};
-use cagebench::slice::{build_slice_solution, check, SliceSolution};
+use cagebench::scene::Scene;
+use cagebench::slice::{build_slice_solution, check, SliceMethod, SliceSolution};
 use std::collections::BTreeMap;
 use std::f64::consts::TAU;
 
@@ -16,35 +14,11 @@ fn scene(
     object: Vec<Disc>,
     probes: Vec<(f64, f64, f64)>,
 ) -> Scene {
-    let r_obs = obstacles.iter().map(|d| d.r).fold(1.0, f64::max);
-    let r_obj = object.iter().map(|d| d.r).fold(1.0, f64::max);
-    let obstacles = Obstacles::new(vec![], obstacles, r_obs);
-    let object = Object::from_input(object, None, None, ReferencePoint::Enclosing);
-    let bounds = obstacles.bounds().grown(object.radius());
-    Scene {
-        name: name.into(),
-        source: SceneSource::File {
-            path: "test".into(),
-        },
-        bounds,
-        obstacles,
-        object,
-        cover: CoverSettings {
-            obstacle_radius: r_obs,
-            object_radius: r_obj,
-        },
-        probes: probes
-            .into_iter()
-            .enumerate()
-            .map(|(i, (x, y, t))| Probe {
-                name: format!("p{i}"),
-                pose: Pose::new(x, y, t),
-                region: None,
-            })
-            .collect(),
-        truth: DesignedTruth::default(),
-        warnings: vec![],
-    }
+    let poses: Vec<Pose> = probes
+        .into_iter()
+        .map(|(x, y, t)| Pose::new(x, y, t))
+        .collect();
+    Scene::discs_only(name, obstacles, object, &poses)
 }
 
 fn params(kv: &[(&str, &str)]) -> BTreeMap<String, String> {
@@ -73,6 +47,11 @@ fn check_all(sol: &SliceSolution, s: &Scene) {
     }
     problems.extend(check::check_graph(sol));
     let b = s.bounds.to_array();
+    // The build's absolute tolerance (no test here sets `tolerance`): poses closer than that
+    // to contact may answer `collision`.
+    let tol = SliceMethod::settings(s, &BTreeMap::new())
+        .map(|st| st.tol)
+        .unwrap_or_else(|_| s.tolerance());
     problems.extend(check::check_collisions(
         sol,
         &s.obstacles.discs,
@@ -80,6 +59,7 @@ fn check_all(sol: &SliceSolution, s: &Scene) {
         b,
         3000,
         11,
+        tol,
     ));
     assert!(
         problems.is_empty(),

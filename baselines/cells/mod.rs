@@ -108,8 +108,8 @@ impl Method for CellMethod {
                 key: "tolerance",
                 default: None,
                 doc:
-                    "certificate margin, a length (default: the scene's tolerance, 1e-9 x its \
-                      scale); FULL and FREE need the distance to beat the cell's motion bound by it",
+                    "certificate margin, a length (default: the scene's tolerance, 1e-9 x (bounds \
+                      diagonal + 1e-5 x largest coordinate magnitude)); FULL and FREE need the distance to beat the cell's motion bound by it",
             },
         ]
     }
@@ -190,8 +190,9 @@ impl CellMethod {
             free_geometry,
             tolerance,
         };
+        let ball = BallModel::new(scene);
         let labeller = Labeller {
-            ball: BoundedBallQuery::new(&BallModel::new(scene)),
+            ball: BoundedBallQuery::new(&ball),
             rho_ball: scene.object.rho(),
             polygons: (free_geometry == CellGeometry::Polygons).then(|| PolygonModel::new(scene)),
             diam: radius,
@@ -203,6 +204,7 @@ impl CellMethod {
             radius,
             frame: Frame::new(b.xmin, b.ymin, b.xmax, b.ymax),
             labeller,
+            ball,
         })
     }
 }
@@ -214,6 +216,8 @@ pub struct PreparedCells {
     radius: f64,
     frame: Frame,
     labeller: Labeller,
+    /// The ball model every query pose is tested against before it is located.
+    ball: BallModel,
 }
 
 impl Prepared for PreparedCells {
@@ -257,6 +261,7 @@ impl PreparedCells {
             radius,
             frame,
             labeller,
+            ball,
         } = self;
         let settings = SubdivisionSettings {
             min_extent: params.min_cell * radius,
@@ -289,6 +294,8 @@ impl PreparedCells {
         let rho_full = labeller.rho_ball.max(1e-300);
         let slack_len = 0.25 * params.tolerance;
         Ok(CellSolution {
+            ball,
+            tol: params.tolerance,
             slack: [slack_len, slack_len, (slack_len / rho_full).min(1e-9)],
             sub,
             comps,
@@ -311,6 +318,9 @@ pub struct CellSolution {
     /// `tolerance` exceeds the motion of the slack).
     slack: [f64; 3],
     timings: Vec<(String, f64)>,
+    ball: BallModel,
+    /// The certificate margin: a query pose with less ball-model clearance collides.
+    tol: f64,
 }
 
 impl CellSolution {
@@ -337,10 +347,16 @@ impl CellSolution {
 }
 
 impl Solution for CellSolution {
-    /// A pose outside the box is free and joined to infinity. Inside, every leaf whose closed
-    /// box comes within `slack` of the pose is looked at (also across the theta seam): if one
-    /// is FULL the pose collides; else the pose gets the component of a leaf containing it.
+    /// A pose with ball-model clearance below the tolerance collides (a MIXED leaf may hold
+    /// colliding poses; METHOD.md section 5b). A pose outside the box is free and joined to
+    /// infinity. Inside, every leaf whose closed box comes within `slack` of the pose is
+    /// looked at (also across the theta seam): if one is FULL the pose collides; else the pose
+    /// gets the component of a leaf containing it.
     fn locate(&self, pose: &Pose) -> Location {
+        let finite = pose.x.is_finite() && pose.y.is_finite() && pose.theta.is_finite();
+        if finite && self.ball.query_collides(pose, self.tol) {
+            return Location::Collision;
+        }
         let f = &self.sub.frame;
         let t = wrap_angle(pose.theta);
         let s = self.slack;

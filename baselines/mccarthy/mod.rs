@@ -27,6 +27,7 @@ pub mod delaunay;
 pub mod depth;
 pub mod sampling;
 
+use crate::collision::BallModel;
 use crate::error::{Error, Result};
 use crate::geometry::{wrap_angle, Bounds, Pose};
 use crate::method::{
@@ -79,6 +80,7 @@ pub struct McCarthySettings {
 pub struct McCarthyPrepared {
     pub settings: McCarthySettings,
     pen: Penetration,
+    ball: BallModel,
 }
 
 impl McCarthyMethod {
@@ -112,7 +114,7 @@ impl McCarthyMethod {
             ParamSpec {
                 key: "tolerance",
                 default: Some(ParamValue::Float(DEFAULT_TOLERANCE)),
-                doc: "relative tolerance; the absolute one (tolerance x scene scale) is taken off every collision radius and added to every overlap test",
+                doc: "relative tolerance; the absolute one (tolerance x scene scale: bounds diagonal + 1e-5 x largest coordinate magnitude) is taken off every collision radius and added to every overlap test",
             },
         ]
     }
@@ -245,6 +247,7 @@ impl McCarthyPrepared {
                 settings.depth,
                 settings.tol,
             ),
+            ball: BallModel::new(scene),
             settings,
         })
     }
@@ -339,6 +342,8 @@ impl McCarthyPrepared {
             }),
             complex: cx,
             pen: self.pen,
+            ball: self.ball,
+            tol: s.tol,
             rho_lift: s.rho_lift,
             timings: vec![
                 ("sample".into(), sample_ms),
@@ -385,6 +390,10 @@ impl Prepared for McCarthyPrepared {
 pub struct McCarthySolution {
     complex: Complex,
     pen: Penetration,
+    /// Every query pose is tested against the ball model first (clearance below `tol`:
+    /// collision).
+    ball: BallModel,
+    tol: f64,
     rho_lift: f64,
     timings: Vec<(String, f64)>,
     stats: serde_json::Value,
@@ -402,12 +411,14 @@ impl McCarthySolution {
 }
 
 impl Solution for McCarthySolution {
-    /// `Collision` when the ball model says so; otherwise the component of the tetrahedron
+    /// `Collision` when the ball model says so (a certified penetration, or a clearance below
+    /// the tolerance); otherwise the component of the tetrahedron
     /// holding the lifted pose (main theta range), infinity outside the sampled box. A pose
     /// that is free yet inside a covered tetrahedron cannot happen (the balls are certified);
     /// should rounding ever produce one, it is given infinity's component.
     fn locate(&self, pose: &Pose) -> Location {
-        if self.pen.at(pose).is_some() {
+        let finite = pose.x.is_finite() && pose.y.is_finite() && pose.theta.is_finite();
+        if self.pen.at(pose).is_some() || (finite && self.ball.query_collides(pose, self.tol)) {
             return Location::Collision;
         }
         match self.complex.locate(&self.lift(pose)) {

@@ -95,6 +95,15 @@ impl BallModel {
     pub fn in_collision(&self, pose: &Pose) -> bool {
         self.signed_distance(pose) < 0.0
     }
+
+    /// Whether a query pose must answer `collision` before any method locates it
+    /// (METHOD.md section 5b): its ball-model clearance is below `tol` (or not a number).
+    /// A pose within `tol` of contact gets no certificate: the test leans towards `collision`,
+    /// which certifies nothing.
+    pub fn query_collides(&self, pose: &Pose, tol: f64) -> bool {
+        let d = self.signed_distance(pose);
+        d.is_nan() || d < tol
+    }
 }
 
 #[cfg(test)]

@@ -9,12 +9,14 @@ mod maze;
 mod paper;
 mod ring;
 mod shapes;
+mod slot;
 
 pub use corridor::{Corridor, KAPPA_MIN_FRAC};
 pub use ladder::{ladder_bound, Ladder};
 pub use maze::Maze;
 pub use paper::Paper;
 pub use ring::Ring;
+pub use slot::{slot_escape_path, Slot};
 
 use crate::error::{Error, Result};
 use crate::scene::Scene;
@@ -104,6 +106,7 @@ pub fn families() -> Vec<Box<dyn Family>> {
         Box::new(Corridor),
         Box::new(Ladder),
         Box::new(Maze),
+        Box::new(Slot),
     ]
 }
 

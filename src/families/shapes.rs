@@ -211,7 +211,7 @@ pub(crate) fn assemble(
     Ok(scene)
 }
 
-fn check_probes_free(scene: &Scene, margin: f64) -> Result<()> {
+pub(crate) fn check_probes_free(scene: &Scene, margin: f64) -> Result<()> {
     let ball = BallModel::new(scene);
     let poly = scene.object.polygon.as_ref();
     for p in &scene.probes {

@@ -297,6 +297,9 @@ pub enum SceneSource {
     },
 }
 
+/// Weight of the largest coordinate magnitude in [`Scene::scale`].
+pub const COORDINATE_SCALE: f64 = 1e-5;
+
 /// A fully resolved scene.
 #[derive(Clone, Debug, Serialize)]
 pub struct Scene {
@@ -313,15 +316,65 @@ pub struct Scene {
 }
 
 impl Scene {
-    /// A length scale for tolerances: the diagonal of the bounds grown by the object radius.
-    pub fn scale(&self) -> f64 {
-        self.bounds
-            .grown(self.object.radius())
-            .diagonal()
-            .max(1e-300)
+    /// A discs-only scene (the explicit obstacle discs and the object discs are the real
+    /// geometry), bounds from the obstacles grown by the object's radius, probes `p0, p1, ...`
+    /// at `poses` without designed regions: for tests and for scenes built in code.
+    pub fn discs_only(
+        name: &str,
+        obstacles: Vec<Disc>,
+        object: Vec<Disc>,
+        poses: &[Pose],
+    ) -> Scene {
+        let r_obs = obstacles.iter().map(|d| d.r).fold(0.0, f64::max);
+        let r_obj = object.iter().map(|d| d.r).fold(0.0, f64::max);
+        let obstacles = Obstacles::new(vec![], obstacles, r_obs);
+        let object = Object::from_input(object, None, None, ReferencePoint::Enclosing);
+        let bounds = obstacles.bounds().grown(object.radius());
+        Scene {
+            name: name.into(),
+            source: SceneSource::File {
+                path: "code".into(),
+            },
+            bounds,
+            obstacles,
+            object,
+            cover: CoverSettings {
+                obstacle_radius: r_obs,
+                object_radius: r_obj,
+            },
+            probes: poses
+                .iter()
+                .enumerate()
+                .map(|(i, p)| Probe {
+                    name: format!("p{i}"),
+                    pose: *p,
+                    region: None,
+                })
+                .collect(),
+            truth: DesignedTruth::default(),
+            warnings: vec![],
+        }
     }
 
-    /// The scene's geometric tolerance, `1e-9` times its scale (METHOD.md section 0).
+    /// A length scale for tolerances: the diagonal of the bounds grown by the object radius,
+    /// plus [`COORDINATE_SCALE`] times the largest coordinate magnitude of those bounds. The
+    /// second term makes a relative tolerance cover the rounding of the coordinates
+    /// themselves (about `2.2e-16 |x|` each) far from the origin, where the diagonal alone
+    /// does not (METHOD.md section 5b): a 30-unit scene at offset 1e9 has coordinates rounded
+    /// by about 1e-7, above `1e-9 x 30`.
+    pub fn scale(&self) -> f64 {
+        let b = self.bounds.grown(self.object.radius());
+        let magnitude = [b.xmin, b.ymin, b.xmax, b.ymax]
+            .iter()
+            .map(|v| v.abs())
+            .fold(0.0, f64::max);
+        (b.diagonal() + COORDINATE_SCALE * magnitude).max(1e-300)
+    }
+
+    /// The scene's geometric tolerance, `1e-9` times its scale (METHOD.md sections 0 and 5b):
+    /// `1e-9 x diagonal + 1e-14 x largest coordinate magnitude`, the second term about 45
+    /// units in the last place of that magnitude (a coordinate computed from the scene's
+    /// data, such as a collision disc centre `X_j - Rot(phi) Y_i`, is off by one or two).
     pub fn tolerance(&self) -> f64 {
         1e-9 * self.scale()
     }

@@ -151,6 +151,11 @@ fn general_covered(p: &[[f64; 2]; 3], r: &[f64; 3], tol: f64) -> bool {
     if r.iter().any(|&x| x <= tol) {
         return false;
     }
+    // Work relative to the first vertex: the radical-axis constants below are squared
+    // coordinates, whose rounding far from the origin (|x| ~ 1e9: constants ~ 1e18) would
+    // otherwise exceed the triangle's own size. Differences of nearby coordinates are exact.
+    let o = p[0];
+    let p = &p.map(|v| [v[0] - o[0], v[1] - o[1]]);
     let in_some = |x: [f64; 2]| {
         (0..3).any(|i| {
             let dx = x[0] - p[i][0];
@@ -671,6 +676,26 @@ impl Built {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Found by the soundness suite (issue 13, offset 1e9): the obtuse cover test computed its
+    /// radical axes in absolute coordinates, whose squares (~1e18) lost the triangle, and
+    /// called this triangle covered although its long edge's middle is 0.0165 outside every
+    /// disc.
+    #[test]
+    fn obtuse_cover_test_far_from_the_origin() {
+        let p = [
+            [1000000000.0581218, 999999998.9271945],
+            [1000000000.5395094, 999999999.0977509],
+            [999999999.9598883, 1000000000.926783],
+        ];
+        let r = [0.9754587714770877; 3];
+        for off in [0.0, 1e9] {
+            let q = p.map(|v| [v[0] - off, v[1] - off]);
+            assert!(!triangle_covered(&q, &r, 1e-5), "offset {off}");
+            // Radii grown past the gap: covered at either offset.
+            assert!(triangle_covered(&q, &[1.0; 3], 1e-5), "offset {off}");
+        }
+    }
 
     #[test]
     fn blocked_edge_rule() {

@@ -205,7 +205,7 @@ impl SliceMethod {
             ParamSpec {
                 key: "tolerance",
                 default: Some(ParamValue::Float(DEFAULT_TOLERANCE)),
-                doc: "relative tolerance; the absolute one is tolerance x scene scale",
+                doc: "relative tolerance; the absolute one is tolerance x scene scale (bounds diagonal + 1e-5 x largest coordinate magnitude)",
             },
             ParamSpec {
                 key: "max_slices",
@@ -342,8 +342,11 @@ impl SliceMethod {
             Mode::Paper => {
                 let (eps, dphi) = match slices_given {
                     Some(s) => {
+                        // The largest displacement over [phi, phi + dphi]: the chord of dphi,
+                        // or of pi when dphi is wider (one slice: 2 diam, not 0).
                         let dphi = std::f64::consts::TAU / s as f64;
-                        (2.0 * (dphi / 2.0).sin() * diam, dphi)
+                        let widest = dphi.min(std::f64::consts::PI);
+                        (2.0 * (widest / 2.0).sin() * diam, dphi)
                     }
                     None => {
                         let eps = eps_frac_given.unwrap_or(DEFAULT_EPS_FRAC) * r;

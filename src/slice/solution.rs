@@ -181,7 +181,13 @@ impl SliceSolution {
         }
     }
 
-    fn ball(&self) -> &BallModel {
+    /// The absolute tolerance of the build (`tolerance x` the scene's tolerance scale).
+    pub fn tolerance(&self) -> f64 {
+        self.tol
+    }
+
+    /// The ball model (obstacle and object discs) the solution answers for.
+    pub fn ball(&self) -> &BallModel {
         self.ball
             .get_or_init(|| BallModel::from_discs(self.obstacles.clone(), self.object.clone()))
     }
@@ -191,6 +197,12 @@ impl Solution for SliceSolution {
     fn locate(&self, pose: &Pose) -> Location {
         if !(pose.x.is_finite() && pose.y.is_finite() && pose.theta.is_finite()) {
             return Location::Component(self.infinity);
+        }
+        // The free cells over-approximate the free space (pruned discs leave holes, the core
+        // is shrunk, the outer face has no discs): a pose is tested against the ball model
+        // itself before it is located (METHOD.md section 5b).
+        if self.ball().query_collides(pose, self.tol) {
+            return Location::Collision;
         }
         let k = self.partition.slice_of(wrap_angle(pose.theta));
         match self.locate_in_slice(k, pose.x, pose.y) {

@@ -4,7 +4,8 @@
 //! contradicts its `disconnected`: a checked witness for either geometry, or designed truth
 //! (which connects for both). Likewise a `caged` claim is contradicted by an escape witness for
 //! either geometry or by a designed unbounded region. Designed disconnection contradicts
-//! nothing; it is what completeness is measured against.
+//! nothing; it is what completeness is measured against. A certificate about a probe that
+//! collides for the ball model (the model every method answers for) is a violation too.
 
 use super::table::{TruthStatus, TruthTable};
 use crate::method::{CageVerdict, PairVerdict};
@@ -61,6 +62,14 @@ pub fn score(report: &Report, truth: &TruthTable) -> Score {
         };
         let claims = p.verdict == PairVerdict::Disconnected;
         if claims {
+            for q in [&p.a, &p.b] {
+                if truth.ball_collisions.contains(q) {
+                    violations.push(format!(
+                        "pair `{}`-`{}`: method says disconnected, but probe `{q}` is in collision for the ball model",
+                        p.a, p.b
+                    ));
+                }
+            }
             let reason = why_connected(&t.polygons, "polygons")
                 .or_else(|| why_connected(&t.ball, "ball model"));
             if let Some(r) = reason {
@@ -83,6 +92,12 @@ pub fn score(report: &Report, truth: &TruthTable) -> Score {
             continue;
         };
         let claims = p.verdict == CageVerdict::Caged;
+        if claims && truth.ball_collisions.contains(&p.name) {
+            violations.push(format!(
+                "probe `{}`: method says caged, but the probe is in collision for the ball model",
+                p.name
+            ));
+        }
         if claims {
             let reason = why_connected(&t.polygons, "polygons")
                 .or_else(|| why_connected(&t.ball, "ball model"));

@@ -145,6 +145,10 @@ pub struct TruthTable {
     /// probes collide, and ball-model collisions where the polygons are free: generator or
     /// cover bugs. Must be empty.
     pub conflicts: Vec<String>,
+    /// Probes in collision for the ball model (signed distance below 0): no method may
+    /// certify anything about them (METHOD.md section 5b).
+    #[serde(default)]
+    pub ball_collisions: Vec<String>,
     pub stats: BTreeMap<String, SearchStats>,
     pub time_ms: f64,
 }
@@ -512,6 +516,13 @@ pub fn truth_table(scene: &Scene, options: &TruthOptions) -> TruthTable {
         escapes,
         components_true,
         conflicts,
+        ball_collisions: scene
+            .probes
+            .iter()
+            .zip(&ball_clr)
+            .filter(|(_, &c)| c < 0.0)
+            .map(|(p, _)| p.name.clone())
+            .collect(),
         stats,
         time_ms: t0.elapsed().as_secs_f64() * 1e3,
     }

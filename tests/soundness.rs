@@ -1,0 +1,530 @@
+//! The fast soundness suite (issue 13): tests written to fail on an unsound build, run in the
+//! default `cargo test` and on their own by `cargo test --release --test soundness` (the set
+//! `scripts/mutants.sh` runs every mutant against).
+//!
+//! - the core of every slice lies inside its object disc at every orientation of the slice
+//!   (sampled densely and at both ends), for both partition modes;
+//! - the `slot` family: a bar whose only way out is a slot `2 r + 2 kappa` wide, the slot's
+//!   direction at a slice boundary or at the seam, kappa down to 1e-6, offsets up to 1e7; the
+//!   designed escape is checked by the independent checker and no method may answer `caged`;
+//! - colliding poses answer `collision` for every method and every prune rule, also where the
+//!   free cells are wrong (band pruning's holes, outside a slice's hull, MIXED cells), and are
+//!   never counted in `components_found`; the score counts a certificate on one as a violation;
+//! - tolerances that cover the rounding of coordinates far from the origin (1e6, 1e9);
+//! - unequal radii, one slice, two slices, an object of one disc.
+
+use cagebench::collision::BallModel;
+use cagebench::families::{build_family, load_scene, slot_escape_path};
+use cagebench::geometry::{Disc, Pose};
+use cagebench::method::{CageVerdict, Location, PairVerdict};
+use cagebench::scene::Scene;
+use cagebench::slice::{build_slice_solution, check, SliceMethod, SliceSolution};
+use cagebench::solve::{method, solve, Report, SolveOptions};
+use cagebench::truth::{check_witness, score, truth_table, Geometry, Target, TruthOptions};
+use rand::{Rng, SeedableRng};
+use std::collections::BTreeMap;
+use std::f64::consts::{PI, TAU};
+
+fn params(kv: &[(&str, &str)]) -> BTreeMap<String, String> {
+    kv.iter()
+        .map(|(k, v)| (k.to_string(), v.to_string()))
+        .collect()
+}
+
+fn disc_scene(name: &str, obstacles: Vec<Disc>, object: Vec<Disc>, probes: &[Pose]) -> Scene {
+    Scene::discs_only(name, obstacles, object, probes)
+}
+
+/// The scene of issue 13, point 1: a 13 x 13 grid of obstacle discs at spacing 0.8, radii
+/// drawn in [0.9, 1.1] (seeded), and the 2-disc object (-0.5, 0), (0.5, 0) of radius 0.5.
+fn unequal_grid(seed: u64, probes: &[Pose]) -> Scene {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let mut obstacles = Vec::new();
+    for i in 0..13 {
+        for j in 0..13 {
+            let r = rng.random_range(0.9..1.1);
+            obstacles.push(Disc::new(0.8 * (i as f64 - 6.0), 0.8 * (j as f64 - 6.0), r));
+        }
+    }
+    let object = vec![Disc::new(-0.5, 0.0, 0.5), Disc::new(0.5, 0.0, 0.5)];
+    disc_scene("unequal-grid", obstacles, object, probes)
+}
+
+/// Every certificate of a slice solution re-checked by the independent checker.
+fn slice_problems(sol: &SliceSolution, s: &Scene, seed: u64) -> Vec<String> {
+    let mut problems = Vec::new();
+    for k in 0..sol.slice_count() {
+        let cells = sol.slice_cells(k).expect("slice rebuilds");
+        problems.extend(
+            check::check_cells(&cells, 8)
+                .into_iter()
+                .map(|p| format!("slice {k}: {p}")),
+        );
+        problems.extend(check::check_holes(sol, k));
+    }
+    problems.extend(check::check_graph(sol));
+    problems.extend(check::check_collisions(
+        sol,
+        &s.obstacles.discs,
+        &s.object.discs,
+        s.bounds.to_array(),
+        400,
+        seed,
+        sol.tolerance(),
+    ));
+    problems
+}
+
+/// `solve` with default options and the given method parameters.
+fn run_with(scene: &Scene, name: &str, given: &BTreeMap<String, String>) -> Report {
+    let m = method(name).unwrap();
+    solve(scene, m.as_ref(), given, &SolveOptions::default())
+        .unwrap_or_else(|e| panic!("{} {name} {given:?}: {e}", scene.name))
+        .report
+}
+
+fn assert_no_problems(what: &str, problems: &[String]) {
+    assert!(
+        problems.is_empty(),
+        "{what}: {} problems, first: {:#?}",
+        problems.len(),
+        &problems[..problems.len().min(5)]
+    );
+}
+
+// ---------------------------------------------------------------------------------------------
+// The core lies inside the object over its whole slice.
+
+/// Objects with G at the origin of their discs' enclosing circle: a 2-disc bar, the paper's
+/// 5-disc bar, unequal radii off the axis, one disc.
+fn objects() -> Vec<(&'static str, Vec<Disc>)> {
+    vec![
+        (
+            "bar2",
+            vec![Disc::new(-0.5, 0.0, 0.5), Disc::new(0.5, 0.0, 0.5)],
+        ),
+        (
+            "bar5",
+            (0..5)
+                .map(|k| Disc::new(7.5 * k as f64, 0.0, 5.0))
+                .collect(),
+        ),
+        (
+            "unequal",
+            vec![
+                Disc::new(0.0, 0.0, 1.0),
+                Disc::new(3.0, 0.5, 2.0),
+                Disc::new(-1.0, 2.5, 1.5),
+            ],
+        ),
+        ("one", vec![Disc::new(2.0, 1.0, 1.0)]),
+    ]
+}
+
+#[test]
+fn every_core_disc_lies_inside_its_object_disc_over_its_whole_slice() {
+    let obstacle = vec![Disc::new(100.0, 0.0, 1.0)];
+    let mut checked = 0;
+    for (name, discs) in objects() {
+        let scene = disc_scene(name, obstacle.clone(), discs, &[]);
+        let mut settings = Vec::new();
+        for s in ["1", "2", "3", "7", "64", "1000"] {
+            settings.push(params(&[("slices", s)]));
+            settings.push(params(&[("slices", s), ("mode", "paper")]));
+        }
+        for e in ["0.05", "0.3", "0.43"] {
+            settings.push(params(&[("eps_frac", e)]));
+            settings.push(params(&[("eps_frac", e), ("mode", "paper")]));
+        }
+        for given in settings {
+            let Ok(st) = SliceMethod::settings(&scene, &given) else {
+                // Refused (the core would vanish): nothing is certified.
+                continue;
+            };
+            let p = &st.partition;
+            let e = p.shrink;
+            let r_min = scene.object.min_radius();
+            assert!(e < r_min, "{name} {given:?}: shrink {e} >= r {r_min}");
+            // The intervals tile [0, 2 pi) up to the seam.
+            let total: f64 = p.slices.iter().map(|s| s.width()).sum();
+            assert!(
+                (total - TAU).abs() < 1e-9,
+                "{name} {given:?}: widths {total}"
+            );
+            for w in p.slices.windows(2) {
+                assert!((w[0].hi - w[1].lo).abs() < 1e-12, "{name} {given:?}: gap");
+            }
+            for (k, sl) in p.slices.iter().enumerate() {
+                let n = 64;
+                let thetas = (0..=n)
+                    .map(|j| sl.lo + (sl.hi - sl.lo) * j as f64 / n as f64)
+                    .chain([sl.lo, sl.hi, sl.phi]);
+                for th in thetas {
+                    for d in &scene.object.discs {
+                        // The core disc (centre Rot(phi) Y, radius r - e) against the object
+                        // disc at theta (centre Rot(theta) Y, radius r), computed directly.
+                        let at =
+                            |a: f64| (a.cos() * d.x - a.sin() * d.y, a.sin() * d.x + a.cos() * d.y);
+                        let (c0, c1) = (at(sl.phi), at(th));
+                        let gap = (c0.0 - c1.0).hypot(c0.1 - c1.1);
+                        assert!(
+                            gap + (d.r - e) <= d.r + 1e-12 * d.r,
+                            "{name} {given:?}: slice {k} [{}, {}] core at {} leaves the object \
+                             disc {d:?} at theta {th}: {gap} > shrink {e}",
+                            sl.lo,
+                            sl.hi,
+                            sl.phi
+                        );
+                    }
+                }
+                // Every orientation of the slice is located in it.
+                for j in 1..n {
+                    let th = sl.lo + (sl.hi - sl.lo) * j as f64 / n as f64;
+                    assert_eq!(p.slice_of(th), k, "{name} {given:?}: theta {th}");
+                    assert_eq!(
+                        p.slice_of(th + TAU),
+                        k,
+                        "{name} {given:?}: theta {th} + 2 pi"
+                    );
+                }
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked >= 40, "only {checked} partitions checked");
+}
+
+// ---------------------------------------------------------------------------------------------
+// The slot family: no false cage at slice boundaries, at the seam, far from the origin.
+
+/// Builds a slot scene, checks its designed escape with the independent checker, and returns
+/// it.
+fn checked_slot(spec: &str) -> Scene {
+    let scene = build_family(spec).unwrap_or_else(|e| panic!("{spec}: {e}"));
+    assert!(
+        !scene.truth.region("box").expect("truth given").bounded,
+        "{spec}: these cases escape"
+    );
+    let path = slot_escape_path(&scene).expect("a slot scene");
+    let from = scene.probe("in-a").unwrap().pose;
+    let c = check_witness(&scene, Geometry::Ball, &from, &Target::Escape, &path);
+    assert!(c.valid, "{spec}: designed escape fails: {:?}", c.failure);
+    scene
+}
+
+/// No certificate that contradicts the escape: in-a and in-b not caged, not disconnected from
+/// `out`; and the verdicts follow the designed truth's score.
+fn assert_escapes(report: &Report, spec: &str) {
+    for p in &report.probes {
+        assert!(
+            matches!(p.verdict, CageVerdict::MayEscape),
+            "{spec}, {}: probe {} answers {} (the slot lets it escape)",
+            report.method,
+            p.name,
+            p.verdict
+        );
+    }
+    for p in &report.pairs {
+        assert_eq!(
+            p.verdict,
+            PairVerdict::Unknown,
+            "{spec}, {}: {}-{}",
+            report.method,
+            p.a,
+            p.b
+        );
+    }
+}
+
+#[test]
+fn slot_at_tight_slice_boundaries_is_never_caged_by_the_slice_method() {
+    // (scene, slice count): the slot's direction pi / s is the boundary of slices 0 and 1.
+    let cases = [
+        ("slot:boundary=64,kappa=1e-6", "64"),
+        ("slot:boundary=64,kappa=1e-6,offset=1e7", "64"),
+        ("slot:boundary=7,kappa=1e-5,discs=3,spacing=0.6", "7"),
+        ("slot:boundary=1000,kappa=1e-6", "1000"),
+        ("slot:boundary=2,kappa=1e-6,spacing=0.2", "2"),
+        ("slot:boundary=1,kappa=1e-6,spacing=0.2", "1"),
+        ("slot:boundary=64,kappa=1e-6,jitter=0.3,seed=5", "64"),
+        ("slot:kappa=1e-6,discs=1", "1"),
+        ("slot:kappa=1e-6,discs=1", "3"),
+    ];
+    for (spec, s) in cases {
+        let scene = checked_slot(spec);
+        for prune in ["boundary", "band", "none"] {
+            let given = params(&[("slices", s), ("prune", prune)]);
+            let report = run_with(&scene, "slice", &given);
+            assert_escapes(&report, &format!("{spec} slices={s} prune={prune}"));
+        }
+        if s.parse::<usize>().unwrap() <= 64 {
+            let sol = build_slice_solution(&scene, &params(&[("slices", s)]), 1).unwrap();
+            assert_no_problems(spec, &slice_problems(&sol, &scene, 3));
+        }
+    }
+}
+
+#[test]
+fn slot_at_paper_slice_boundaries_and_the_seam_is_never_caged() {
+    // Paper mode: slices [k dphi, (k + 1) dphi], so the seam theta = 0 is a boundary; and the
+    // boundary k = 1 (dphi from the resolved partition).
+    for eps in ["0.3", "0.05"] {
+        let seam = "slot:kappa=1e-6,angle=0".to_string();
+        let scene = checked_slot(&seam);
+        let given = params(&[("mode", "paper"), ("eps_frac", eps)]);
+        let st = SliceMethod::settings(&scene, &given).unwrap();
+        let dphi = st.partition.slices[0].hi;
+        let specs = [
+            seam,
+            format!("slot:kappa=1e-6,angle={dphi}"),
+            format!("slot:kappa=1e-6,angle={}", 3.0 * dphi),
+            format!("slot:kappa=1e-5,angle={dphi},offset=-1e6"),
+        ];
+        for spec in specs {
+            let scene = checked_slot(&spec);
+            let report = run_with(&scene, "slice", &given);
+            assert_escapes(&report, &format!("{spec} paper eps_frac={eps}"));
+        }
+    }
+    // Tight mode at the seam: the seam is inside slice 0, whose neighbour boundaries are +-h.
+    for s in [4usize, 7, 64] {
+        let spec = format!("slot:kappa=1e-6,angle={}", -PI / s as f64);
+        let scene = checked_slot(&spec);
+        let given = params(&[("slices", &s.to_string())]);
+        let report = run_with(&scene, "slice", &given);
+        assert_escapes(&report, &format!("{spec} slices={s}"));
+    }
+}
+
+#[test]
+fn slot_is_never_caged_by_the_baselines() {
+    let cases = [
+        ("slot:boundary=64,kappa=1e-6", true),
+        (
+            "slot:boundary=7,kappa=1e-4,jitter=0.3,seed=2,offset=1e6",
+            false,
+        ),
+    ];
+    for (spec, with_mccarthy) in cases {
+        let scene = checked_slot(spec);
+        let mut names = vec!["cells"];
+        if with_mccarthy {
+            names.push("mccarthy");
+        }
+        for name in names {
+            let report = run_with(&scene, name, &BTreeMap::new());
+            assert_escapes(&report, spec);
+        }
+    }
+}
+
+#[test]
+fn blocked_slot_is_proved_where_the_margin_allows() {
+    // Not a soundness test, but it keeps the slot scenes honest: with kappa < 0 the slice
+    // method proves the cage once the slices are fine enough, so the escapes above are not
+    // answered `may-escape` by a method that proves nothing here.
+    for spec in ["slot:kappa=-0.05", "slot:kappa=-0.05,offset=1e6"] {
+        let scene = build_family(spec).unwrap();
+        assert!(scene.truth.region("box").unwrap().bounded);
+        let report = run_with(&scene, "slice", &params(&[("slices", "64")]));
+        let v: Vec<_> = report.probes.iter().map(|p| p.verdict).collect();
+        assert_eq!(
+            v,
+            [
+                CageVerdict::Caged,
+                CageVerdict::Caged,
+                CageVerdict::MayEscape
+            ],
+            "{spec}"
+        );
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Colliding poses answer `collision`.
+
+/// Every method's location of `pose` on `scene`, for the slice method with every prune rule.
+fn locations(scene: &Scene, pose: &Pose) -> Vec<(String, Location)> {
+    let mut out = Vec::new();
+    let runs: Vec<(&str, BTreeMap<String, String>)> = vec![
+        ("slice", params(&[("prune", "boundary")])),
+        ("slice", params(&[("prune", "band")])),
+        ("slice", params(&[("prune", "none")])),
+        ("slice", params(&[("slices", "1")])),
+        ("slice", params(&[("slices", "2"), ("mode", "paper")])),
+        ("cells", BTreeMap::new()),
+        ("mccarthy", params(&[("samples", "4000")])),
+    ];
+    for (name, given) in runs {
+        let m = method(name).unwrap();
+        // A refused setting (the core would vanish) certifies nothing.
+        let Ok(prepared) = m.prepare(scene, &given) else {
+            continue;
+        };
+        let sol = prepared.build(1).unwrap();
+        out.push((format!("{name} {given:?}"), sol.locate(pose)));
+    }
+    assert!(out.len() >= 5, "{}: only {} runs", scene.name, out.len());
+    out
+}
+
+#[test]
+fn a_pose_in_a_hole_left_by_band_pruning_collides() {
+    // Issue 13, point 1: unequal radii make the slice method fall back to band pruning, whose
+    // holes used to hold this pose in a free triangle (`caged`).
+    let pose = Pose::new(0.0, 0.0, 0.3);
+    for seed in [1, 2, 3] {
+        let scene = unequal_grid(seed, &[pose, Pose::new(20.0, 0.0, 0.0)]);
+        assert!(BallModel::new(&scene).signed_distance(&pose) < 0.0);
+        for (who, loc) in locations(&scene, &pose) {
+            assert_eq!(loc, Location::Collision, "seed {seed}: {who}");
+        }
+        // Through solve: `collision`, and not counted as a component.
+        let report = run_with(&scene, "slice", &BTreeMap::new());
+        assert_eq!(report.probes[0].verdict, CageVerdict::Collision);
+        assert_eq!(report.probes[0].component, None);
+        assert_eq!(report.pairs[0].verdict, PairVerdict::Collision);
+        assert_eq!(report.components_found, 1);
+        let sol = build_slice_solution(&scene, &BTreeMap::new(), 1).unwrap();
+        let problems = check::check_collisions(
+            &sol,
+            &scene.obstacles.discs,
+            &scene.object.discs,
+            [-6.0, -6.0, 6.0, 6.0],
+            2000,
+            seed,
+            sol.tolerance(),
+        );
+        assert_no_problems("unequal grid", &problems);
+    }
+}
+
+#[test]
+fn a_pose_outside_every_slice_hull_collides() {
+    // Issue 13, point 1: outside the convex hull of a slice's centres nothing was tested.
+    let scene = load_scene("scenarios/discs-only.toml").unwrap();
+    let pose = Pose::new(6.5, 0.0, 0.0);
+    assert!(BallModel::new(&scene).signed_distance(&pose) < -2.0);
+    for (who, loc) in locations(&scene, &pose) {
+        assert_eq!(loc, Location::Collision, "{who}");
+    }
+}
+
+#[test]
+fn a_slightly_colliding_pose_collides_for_every_method() {
+    // Issue 13, point 1: the cells baseline answered `caged` for a pose at penetration 0.013
+    // (a MIXED cell). A field of random discs of unequal radii and a 3-disc bar.
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(70);
+    let mut obstacles = Vec::new();
+    while obstacles.len() < 70 {
+        let d = Disc::new(
+            rng.random_range(-15.0..15.0),
+            rng.random_range(-15.0..15.0),
+            rng.random_range(0.5..1.5),
+        );
+        if d.x.hypot(d.y) > 4.0 {
+            obstacles.push(d);
+        }
+    }
+    // One obstacle at the origin's right; the bar's right disc overlaps it by `pen`.
+    obstacles.push(Disc::new(3.0, 0.0, 1.0));
+    let bar = vec![
+        Disc::new(-1.0, 0.0, 0.5),
+        Disc::new(0.0, 0.0, 0.5),
+        Disc::new(1.0, 0.0, 0.5),
+    ];
+    for pen in [0.013, 1e-4, 1e-7] {
+        let pose = Pose::new(3.0 - 1.5 + pen - 1.0, 0.0, 0.0);
+        let scene = disc_scene("field", obstacles.clone(), bar.clone(), &[pose]);
+        let sd = BallModel::new(&scene).signed_distance(&pose);
+        assert!((sd + pen).abs() < 1e-9, "{sd}");
+        for (who, loc) in locations(&scene, &pose) {
+            assert_eq!(loc, Location::Collision, "penetration {pen}: {who}");
+        }
+    }
+}
+
+#[test]
+fn random_colliding_poses_collide_for_every_method() {
+    let scene = unequal_grid(9, &[]);
+    let ball = BallModel::new(&scene);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
+    let poses: Vec<Pose> = (0..400)
+        .map(|_| {
+            // Near an obstacle boundary: half of them collide.
+            let d = scene.obstacles.discs[rng.random_range(0..scene.obstacles.discs.len())];
+            let a = rng.random_range(0.0..TAU);
+            let rad = d.r + rng.random_range(0.0..1.5);
+            Pose::new(
+                d.x + rad * a.cos(),
+                d.y + rad * a.sin(),
+                rng.random_range(0.0..TAU),
+            )
+        })
+        .collect();
+    let colliding = poses
+        .iter()
+        .filter(|p| ball.signed_distance(p) < 0.0)
+        .count();
+    assert!(colliding > 100, "{colliding}");
+    for (name, given) in [
+        ("slice", params(&[("prune", "band")])),
+        ("slice", params(&[("prune", "none")])),
+        ("cells", BTreeMap::new()),
+        ("mccarthy", params(&[("samples", "4000")])),
+    ] {
+        let m = method(name).unwrap();
+        let sol = m.prepare(&scene, &given).unwrap().build(1).unwrap();
+        for p in &poses {
+            if ball.signed_distance(p) < 0.0 {
+                assert_eq!(sol.locate(p), Location::Collision, "{name} {given:?} {p:?}");
+            }
+        }
+    }
+}
+
+#[test]
+fn a_certificate_on_a_colliding_probe_is_a_violation() {
+    let pose = Pose::new(0.0, 0.0, 0.3);
+    let scene = unequal_grid(1, &[pose, Pose::new(20.0, 0.0, 0.0)]);
+    let truth = truth_table(
+        &scene,
+        &TruthOptions {
+            escapes: false,
+            ..TruthOptions::default()
+        },
+    );
+    assert_eq!(truth.ball_collisions, ["p0"]);
+    let report = run_with(&scene, "slice", &BTreeMap::new());
+    assert_eq!(score(&report, &truth).soundness_violations, 0);
+    // The report an unsound build gave: p0 caged, p0-p1 disconnected.
+    let mut forged = report.clone();
+    forged.probes[0].verdict = CageVerdict::Caged;
+    forged.pairs[0].verdict = PairVerdict::Disconnected;
+    let s = score(&forged, &truth);
+    assert_eq!(s.soundness_violations, 2, "{:?}", s.violations);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Tolerances that scale with the coordinates.
+
+#[test]
+fn tolerance_covers_coordinate_rounding_far_from_the_origin() {
+    for offset in [0.0, 1e6, 1e9] {
+        let spec = format!("slot:kappa=0.001,boundary=64,offset={offset}");
+        let scene = checked_slot(&spec);
+        let ulp = f64::EPSILON * offset * 2f64.sqrt();
+        let tol = scene.tolerance();
+        assert!(tol >= 1e-9 * 10.0, "{spec}: {tol}");
+        assert!(
+            tol >= 30.0 * ulp,
+            "{spec}: tolerance {tol} vs rounding {ulp}"
+        );
+        let report = run_with(&scene, "slice", &params(&[("slices", "64")]));
+        assert_escapes(&report, &spec);
+        let sol = build_slice_solution(&scene, &params(&[("slices", "64")]), 1).unwrap();
+        assert_no_problems(&spec, &slice_problems(&sol, &scene, 5));
+        let report = run_with(&scene, "cells", &BTreeMap::new());
+        assert_escapes(&report, &spec);
+    }
+}
