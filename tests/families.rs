@@ -178,7 +178,15 @@ fn every_family_builds_with_defaults() {
     let names: Vec<&str> = families().iter().map(|f| f.name()).collect();
     assert_eq!(
         names,
-        ["paper", "ring", "corridor", "ladder", "maze", "slot"]
+        [
+            "paper",
+            "ring",
+            "corridor",
+            "ladder",
+            "maze",
+            "slot",
+            "discfield"
+        ]
     );
     for s in defaults() {
         assert!(!s.obstacles.discs.is_empty(), "{}", s.name);

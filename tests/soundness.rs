@@ -528,3 +528,156 @@ fn tolerance_covers_coordinate_rounding_far_from_the_origin() {
         assert_escapes(&report, &spec);
     }
 }
+
+// ---------------------------------------------------------------------------------------------
+// The certificate primitives at their thresholds, against the independent checker.
+
+/// A random object with discs off the axes (so that both rotation components matter).
+fn random_object(rng: &mut rand_chacha::ChaCha8Rng, n: usize) -> Vec<Disc> {
+    (0..n)
+        .map(|_| {
+            Disc::new(
+                rng.random_range(-2.0..2.0),
+                rng.random_range(-2.0..2.0),
+                rng.random_range(0.5..1.0),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn collision_discs_follow_the_definition() {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(21);
+    for case in 0..20 {
+        let obstacles: Vec<Disc> = (0..15)
+            .map(|_| {
+                Disc::new(
+                    rng.random_range(-10.0..10.0) + if case % 2 == 0 { 0.0 } else { 1e6 },
+                    rng.random_range(-10.0..10.0),
+                    rng.random_range(0.3..2.0),
+                )
+            })
+            .collect();
+        let object = random_object(&mut rng, 3);
+        let phi = rng.random_range(0.0..TAU);
+        let shrink = rng.random_range(0.0..0.3);
+        let sort = |mut v: Vec<Disc>| {
+            v.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+            v
+        };
+        let built = sort(cagebench::slice::cells::collision_discs(
+            &obstacles, &object, phi, shrink,
+        ));
+        let reference = sort(check::full_collision_discs(
+            &obstacles, &object, phi, shrink,
+        ));
+        assert_eq!(built.len(), reference.len());
+        for (a, b) in built.iter().zip(&reference) {
+            let scale = 1.0 + a.x.abs() + a.y.abs();
+            assert!(
+                (a.x - b.x).abs() <= 1e-12 * scale
+                    && (a.y - b.y).abs() <= 1e-12 * scale
+                    && (a.r - b.r).abs() <= 1e-12,
+                "case {case}: {a:?} vs {b:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn blocked_edges_and_covered_triangles_lean_to_free_at_their_thresholds() {
+    use cagebench::slice::cells::{cell_covered, edge_blocked, triangle_covered};
+    use cagebench::slice::check::{triangle_in_union, Cover};
+    let tol = 1e-3;
+    // Edges: blocked iff |a - b| < ra + rb - tol.
+    for (ra, rb) in [(1.0, 1.0), (0.7, 1.9)] {
+        let lim = ra + rb - tol;
+        assert!(!edge_blocked(
+            [0.0, 0.0],
+            ra,
+            [lim + 0.5 * tol, 0.0],
+            rb,
+            tol
+        ));
+        assert!(!edge_blocked([5.0, 5.0], ra, [5.0, 5.0 + lim], rb, tol));
+        assert!(edge_blocked(
+            [0.0, 0.0],
+            ra,
+            [lim - 0.5 * tol, 0.0],
+            rb,
+            tol
+        ));
+    }
+    // Equal radii, acute: covered iff circumradius < rad - tol (equilateral, side 1).
+    let eq = [[0.0, 0.0], [1.0, 0.0], [0.5, 0.75f64.sqrt()]];
+    let rc = 1.0 / 3f64.sqrt();
+    assert!(!triangle_covered(&eq, &[rc + 0.5 * tol; 3], tol));
+    assert!(triangle_covered(&eq, &[rc + 1.5 * tol; 3], tol));
+    // Equal radii, obtuse (base 2, height 0.5): the farthest point from the vertices is on
+    // the base, at distance (1 + h^2) / 2 = 0.625 from its nearest vertices.
+    let ob = [[0.0, 0.0], [2.0, 0.0], [1.0, 0.5]];
+    assert!(!triangle_covered(&ob, &[0.625 + 0.5 * tol; 3], tol));
+    assert!(triangle_covered(&ob, &[0.625 + 1.5 * tol; 3], tol));
+    assert!(!cell_covered(&ob, &[0.625 + 0.5 * tol; 3], 1, tol));
+    assert!(cell_covered(&ob, &[0.625 + 1.5 * tol; 3], 1, tol));
+    assert!(!cell_covered(&ob, &[5.0; 3], 2, tol));
+    // Random triangles, equal and unequal radii, near and far from the origin: wherever the
+    // builder says covered (radii scaled by lambda), the checker's exact test must prove it; at
+    // the largest scale where the checker finds a free point, the builder must say free.
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(8);
+    let (mut near_threshold, mut covered_seen) = (0, 0);
+    for case in 0..400 {
+        let off = [0.0, 1e6, 1e9][case % 3];
+        let p: [[f64; 2]; 3] = [0, 1, 2].map(|_| {
+            [
+                off + rng.random_range(0.0..3.0),
+                off + rng.random_range(0.0..3.0),
+            ]
+        });
+        let base: [f64; 3] = if case % 2 == 0 {
+            [1.0; 3]
+        } else {
+            [0, 1, 2].map(|_| rng.random_range(0.5..1.5))
+        };
+        let tol = 1e-9 * 3.0 + 1e-14 * off;
+        let scaled = |l: f64| base.map(|r| r * l);
+        let discs = |l: f64| -> Vec<Disc> {
+            let r = scaled(l);
+            (0..3).map(|k| Disc::new(p[k][0], p[k][1], r[k])).collect()
+        };
+        // The checker's threshold by bisection on lambda.
+        let (mut lo, mut hi) = (0.0f64, 8.0f64);
+        if !matches!(triangle_in_union(&p, &discs(hi)), Cover::Covered) {
+            continue;
+        }
+        for _ in 0..40 {
+            let mid = 0.5 * (lo + hi);
+            match triangle_in_union(&p, &discs(mid)) {
+                Cover::Covered => hi = mid,
+                _ => lo = mid,
+            }
+        }
+        if matches!(triangle_in_union(&p, &discs(lo)), Cover::Free(_)) {
+            near_threshold += 1;
+            assert!(
+                !triangle_covered(&p, &scaled(lo), tol),
+                "case {case}: builder covers {p:?} at radii {:?}, the checker finds a free point",
+                scaled(lo)
+            );
+        }
+        for l in [0.5 * lo, 1.01 * hi, 1.5 * hi, 3.0 * hi] {
+            if triangle_covered(&p, &scaled(l), tol) {
+                covered_seen += 1;
+                let c = triangle_in_union(&p, &discs(l));
+                assert!(
+                    matches!(c, Cover::Covered),
+                    "case {case}: builder covers {p:?} at radii {:?} (lambda {l}, checker's \
+                     threshold in [{lo}, {hi}]), checker: {c:?}",
+                    scaled(l)
+                );
+            }
+        }
+    }
+    assert!(near_threshold > 50, "{near_threshold}");
+    assert!(covered_seen > 400, "{covered_seen}");
+}

@@ -17,10 +17,20 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, RngSeed, TestRunner};
 use std::collections::BTreeMap;
 
+/// The families these generic runs draw from: every registered family but `discfield`, whose
+/// default bar scene costs the cells baseline about 10 s per build; `tests/discfield.rs` scores
+/// every method on it, with its truth premises checked, instead.
+fn light_families() -> Vec<Box<dyn cagebench::families::Family>> {
+    families()
+        .into_iter()
+        .filter(|f| f.name() != "discfield")
+        .collect()
+}
+
 /// A scene spec of family `f` with every float parameter scaled by a factor in [0.85, 1.15]
 /// (picked by `u`) and a `seed` parameter, when the family has one, set to `seed`.
 fn random_spec(f: usize, u: &[f64], seed: u64) -> String {
-    let fams = families();
+    let fams = light_families();
     let fam = &fams[f % fams.len()];
     let mut parts = Vec::new();
     for (k, p) in fam.parameters().iter().enumerate() {
@@ -117,7 +127,7 @@ fn config() -> Config {
 
 #[test]
 fn no_method_contradicts_a_checked_witness() {
-    let n = families().len();
+    let n = light_families().len();
     assert!(n > 0, "no family registered");
     let mut runner = TestRunner::new(config());
     let strategy = (
@@ -145,7 +155,7 @@ fn no_method_contradicts_a_checked_witness() {
 /// Every family at its defaults, every method: the fixed, named baseline of the property.
 #[test]
 fn family_defaults_have_no_violations() {
-    for f in families() {
+    for f in light_families() {
         let scene = build_family(f.name()).unwrap();
         let v = violations(&scene);
         assert!(v.is_empty(), "{}: {v:#?}", f.name());

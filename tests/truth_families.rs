@@ -15,7 +15,9 @@ use cagebench::truth::{
 
 fn specs() -> Vec<String> {
     let mut out = Vec::new();
-    for f in families() {
+    // `discfield`'s truth table and its premises are checked in tests/discfield.rs (its
+    // searches across the designed walls cost seconds per scene at these budgets).
+    for f in families().into_iter().filter(|f| f.name() != "discfield") {
         out.push(f.name().to_string());
         if f.name() == "paper" {
             for r in ["15", "10", "4"] {

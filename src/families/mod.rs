@@ -4,6 +4,7 @@
 //! by `cagebench scenes`.
 
 mod corridor;
+mod discfield;
 mod ladder;
 mod maze;
 mod paper;
@@ -12,6 +13,7 @@ mod shapes;
 mod slot;
 
 pub use corridor::{Corridor, KAPPA_MIN_FRAC};
+pub use discfield::Discfield;
 pub use ladder::{ladder_bound, Ladder};
 pub use maze::Maze;
 pub use paper::Paper;
@@ -107,6 +109,7 @@ pub fn families() -> Vec<Box<dyn Family>> {
         Box::new(Ladder),
         Box::new(Maze),
         Box::new(Slot),
+        Box::new(Discfield),
     ]
 }
 

@@ -22,8 +22,9 @@
 //!   the coordinates' rounding could decide it.
 //!
 //! Why it is adversarial: the bar fits the slot only within about `kappa / rho` of the slot's
-//! direction. With `angle` at a slice boundary (`boundary = s`: `angle = pi / s`, the boundary
-//! of tight-mode slices 0 and 1; `angle = 0` is the seam theta = 0 = 2 pi), each neighbouring
+//! direction. With the slot at a slice boundary (`boundary = s` adds `pi / s` to `angle`: with
+//! `angle = 2 pi k / s`, the boundary of tight-mode slices k and k + 1; `angle = 0` alone is
+//! the seam theta = 0 = 2 pi), each neighbouring
 //! slice's core sits `h = pi / s` away from it and passes only because the core shrinks by the
 //! full `2 sin(h / 2) rho`: half of it blocks the slot and proves a false cage.
 
@@ -86,11 +87,12 @@ impl Layout {
         if offset.abs() > 1e9 {
             return Err(params.reject("offset", "|offset| must be at most 1e9"));
         }
-        let angle = if boundary > 0 {
-            PI / boundary as f64
-        } else {
-            params.f64("angle")?
-        };
+        let angle = params.f64("angle")?
+            + if boundary > 0 {
+                PI / boundary as f64
+            } else {
+                0.0
+            };
         let half = 0.5 * (n - 1) as f64 * spacing + r;
         Ok(Layout {
             kappa,
@@ -214,7 +216,7 @@ impl Family for Slot {
             p(
                 "boundary",
                 "0",
-                "if s > 0: angle = pi / s, the boundary of tight-mode slices 0 and 1 of s slices (overrides angle)",
+                "if s > 0: pi / s is added to angle (with angle = 2 pi k / s: the boundary of tight-mode slices k and k + 1 of s slices)",
             ),
             p(
                 "offset",

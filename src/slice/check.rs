@@ -409,16 +409,57 @@ fn overlap_brute(a: &[[f64; 2]; 3], b: &[[f64; 2]; 3]) -> bool {
     point_in_closed_triangle(&p2(a[0]), b) || point_in_closed_triangle(&p2(b[0]), a)
 }
 
-/// Whether the common part of the two triangles lies in one of their six discs (the builder
-/// skips joining such pairs: that part is in collision at the shared orientation). Checked
-/// apart from the builder's clipping: the common part is the convex hull of the vertices of
-/// each triangle inside the other and the crossings of their edges, so one disc must hold all
-/// of those points.
+fn triangle_discs(t: &super::cells::FreeTriangle) -> impl Iterator<Item = Disc> + '_ {
+    (0..3).map(|k| Disc::new(t.p[k][0], t.p[k][1], t.rad[k]))
+}
+
+/// The convex hull of `pts` cut into triangles (a fan), degenerate ones for a segment or a
+/// point: pieces whose union is the hull. Andrew's monotone chain, written here apart from the
+/// builder.
+fn hull_pieces(pts: &[P2]) -> Vec<[[f64; 2]; 3]> {
+    let mut v: Vec<[f64; 2]> = pts.iter().map(|p| [p.x, p.y]).collect();
+    v.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
+    v.dedup();
+    if v.len() <= 2 {
+        let a = v[0];
+        let b = *v.last().unwrap_or(&a);
+        return vec![[a, b, b]];
+    }
+    let cross = |o: [f64; 2], a: [f64; 2], b: [f64; 2]| orient(&p2(o), &p2(a), &p2(b));
+    let mut hull: Vec<[f64; 2]> = Vec::new();
+    for pass in 0..2 {
+        let start = hull.len();
+        let iter: Box<dyn Iterator<Item = &[f64; 2]>> = if pass == 0 {
+            Box::new(v.iter())
+        } else {
+            Box::new(v.iter().rev())
+        };
+        for &p in iter {
+            while hull.len() >= start + 2
+                && cross(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0
+            {
+                hull.pop();
+            }
+            hull.push(p);
+        }
+        hull.pop();
+    }
+    if hull.len() < 3 {
+        // Collinear: the extreme points span the segment.
+        return vec![[v[0], v[v.len() - 1], v[v.len() - 1]]];
+    }
+    (1..hull.len() - 1)
+        .map(|i| [hull[0], hull[i], hull[i + 1]])
+        .collect()
+}
+
+/// Whether the common part of the two triangles lies in the union of their six discs (the
+/// builder skips joining such pairs: that part is in collision at the shared orientation).
+/// Checked apart from the builder's clipping and contact rules: the common part is the convex
+/// hull of the vertices of each triangle inside the other and the crossings of their edges
+/// (a polygon, a segment or a point), and the exact cover test must prove every piece of it.
 fn overlap_covered(t: &super::cells::FreeTriangle, u: &super::cells::FreeTriangle) -> bool {
-    let discs: Vec<Disc> = (0..3)
-        .map(|k| Disc::new(t.p[k][0], t.p[k][1], t.rad[k]))
-        .chain((0..3).map(|k| Disc::new(u.p[k][0], u.p[k][1], u.rad[k])))
-        .collect();
+    let discs: Vec<Disc> = triangle_discs(t).chain(triangle_discs(u)).collect();
     let mut pts: Vec<P2> = Vec::new();
     for (a, b) in [(t, u), (u, t)] {
         for v in &a.p {
@@ -445,7 +486,40 @@ fn overlap_covered(t: &super::cells::FreeTriangle, u: &super::cells::FreeTriangl
             }
         }
     }
-    !pts.is_empty() && discs.iter().any(|d| pts.iter().all(|p| in_disc(p, d)))
+    !pts.is_empty()
+        && hull_pieces(&pts)
+            .iter()
+            .all(|piece| matches!(triangle_in_union(piece, &discs), Cover::Covered))
+}
+
+/// Whether a free triangle that is not inside the other slice's open hull may stay apart from
+/// infinity (the builder's hull-contact skip): it lies in the closed hull, and its part on the
+/// hull's boundary (vertices, or edges along a hull edge's line) is proved inside its own three
+/// discs by the exact cover test.
+fn outer_contact_covered(t: &super::cells::FreeTriangle, hull: &[[f64; 2]]) -> bool {
+    let n = hull.len();
+    if n < 3 {
+        return false;
+    }
+    let discs: Vec<Disc> = triangle_discs(t).collect();
+    for i in 0..n {
+        let (a, b) = (p2(hull[i]), p2(hull[(i + 1) % n]));
+        let o = t.p.map(|v| orient(&a, &b, &p2(v)));
+        if o.iter().any(|&x| x < 0.0) {
+            return false;
+        }
+        let on: Vec<[f64; 2]> = (0..3).filter(|&k| o[k] == 0.0).map(|k| t.p[k]).collect();
+        let piece = match on.len() {
+            0 => continue,
+            1 => [on[0]; 3],
+            2 => [on[0], on[1], on[1]],
+            _ => return false,
+        };
+        if !matches!(triangle_in_union(&piece, &discs), Cover::Covered) {
+            return false;
+        }
+    }
+    true
 }
 
 fn strictly_inside_hull(p: &P2, hull: &[[f64; 2]]) -> bool {
@@ -475,7 +549,7 @@ pub fn check_graph(sol: &SliceSolution) -> Vec<String> {
             for t in &fa.triangles {
                 let ga = sol.global_component(a, t.comp);
                 let meets_outer = t.p.iter().any(|&v| !strictly_inside_hull(&p2(v), &fb.hull));
-                if meets_outer && ga != sol.infinity() {
+                if meets_outer && ga != sol.infinity() && !outer_contact_covered(t, &fb.hull) {
                     problems.push(format!(
                         "slice {a} triangle {:?} meets slice {b}'s outer face but component {ga} is not infinity",
                         t.p

@@ -88,32 +88,206 @@ fn clip(a: &[[f64; 2]; 3], b: &[[f64; 2]; 3]) -> Vec<[f64; 2]> {
     poly
 }
 
-/// Whether the common part of two overlapping free triangles of adjacent slices lies inside
-/// one of their six collision discs, with a margin covering the clipping error. Such a part is
-/// in collision at the orientation both slices share (each slice's collision discs stay in
-/// collision over its whole orientation interval), so no free path crosses there and the
-/// triangles need not be joined. `false` when in doubt (empty clip, no single disc).
-pub fn overlap_in_one_disc(t: &FreeTriangle, u: &FreeTriangle) -> bool {
+/// The margin of the coverage tests of skipped joins: `1e-9` times the largest coordinate
+/// magnitude (at least 1), which covers the clipping's rounding.
+fn join_margin(t: &FreeTriangle, u: &[[f64; 2]]) -> f64 {
+    let scale =
+        t.p.iter()
+            .chain(u.iter())
+            .map(|v| v[0].abs().max(v[1].abs()))
+            .fold(1.0, f64::max);
+    1e-9 * scale
+}
+
+/// The collision discs `(centre, radius - margin)` of two triangles' vertices that keep a
+/// positive radius.
+fn shrunk_discs(t: &FreeTriangle, u: Option<&FreeTriangle>, margin: f64) -> Vec<([f64; 2], f64)> {
+    let mut out: Vec<([f64; 2], f64)> = (0..3).map(|k| (t.p[k], t.rad[k] - margin)).collect();
+    if let Some(u) = u {
+        out.extend((0..3).map(|k| (u.p[k], u.rad[k] - margin)));
+    }
+    out.retain(|d| d.1 > 0.0);
+    out
+}
+
+fn in_open_disc(p: [f64; 2], d: &([f64; 2], f64)) -> bool {
+    (p[0] - d.0[0]).powi(2) + (p[1] - d.0[1]).powi(2) < d.1 * d.1
+}
+
+/// Whether the closed segment `a b` lies in the union of the open discs: the parameter
+/// intervals of the chords (computed relative to `a`, so far from the origin too) must cover
+/// `[0, 1]`, each point strictly inside one of them. `false` when in doubt.
+pub fn segment_covered(a: [f64; 2], b: [f64; 2], discs: &[([f64; 2], f64)]) -> bool {
+    let d = [b[0] - a[0], b[1] - a[1]];
+    let dd = d[0] * d[0] + d[1] * d[1];
+    if dd == 0.0 {
+        return discs.iter().any(|c| in_open_disc(a, c));
+    }
+    // |w + s d|^2 < r^2 with w = a - c: s in (s0, s1).
+    let mut chords: Vec<(f64, f64)> = discs
+        .iter()
+        .filter_map(|&(c, r)| {
+            let w = [a[0] - c[0], a[1] - c[1]];
+            let half_b = (w[0] * d[0] + w[1] * d[1]) / dd;
+            let cc = (w[0] * w[0] + w[1] * w[1] - r * r) / dd;
+            let disc = half_b * half_b - cc;
+            if disc.is_nan() || disc <= 0.0 {
+                return None;
+            }
+            let h = disc.sqrt();
+            // Shrink the open interval by its rounding (relative 1e-12, and 1e-12 absolute).
+            let slack = 1e-12 * (1.0 + half_b.abs() + h);
+            Some((-half_b - h + slack, -half_b + h - slack))
+        })
+        .filter(|&(s0, s1)| s0 < s1)
+        .collect();
+    chords.sort_by(|x, y| x.0.total_cmp(&y.0));
+    // Greedy sweep: `cur` is the first point not yet known covered; it must lie strictly
+    // inside an interval that starts before it.
+    let (mut cur, mut i) = (0.0f64, 0);
+    loop {
+        let mut best = cur;
+        while i < chords.len() && chords[i].0 < cur {
+            best = best.max(chords[i].1);
+            i += 1;
+        }
+        if best <= cur {
+            return false;
+        }
+        cur = best;
+        if cur > 1.0 {
+            return true;
+        }
+    }
+}
+
+/// Whether the closed (possibly degenerate) triangle lies in the union of the open discs:
+/// each piece of a longest-edge bisection must lie in one disc (a triangle lies in a disc iff
+/// its corners do); a corner outside every disc, or a piece budget spent, answers `false`.
+fn triangle_in_discs(t: [[f64; 2]; 3], discs: &[([f64; 2], f64)], budget: &mut usize) -> bool {
+    let mut stack = vec![t];
+    while let Some(p) = stack.pop() {
+        if discs.iter().any(|d| p.iter().all(|&v| in_open_disc(v, d))) {
+            continue;
+        }
+        if p.iter().any(|&v| !discs.iter().any(|d| in_open_disc(v, d))) || *budget == 0 {
+            return false;
+        }
+        *budget -= 1;
+        let len = |i: usize| {
+            let (a, b) = (p[i], p[(i + 1) % 3]);
+            (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)
+        };
+        let i = (0..3)
+            .max_by(|&x, &y| len(x).total_cmp(&len(y)))
+            .unwrap_or(0);
+        let (a, b, c) = (p[i], p[(i + 1) % 3], p[(i + 2) % 3]);
+        let m = [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])];
+        stack.push([a, m, c]);
+        stack.push([m, b, c]);
+    }
+    true
+}
+
+/// Pieces the general coverage test of one skipped join may cut.
+const JOIN_PIECES: usize = 256;
+
+/// Where the closed triangles `t` and `u` (counter-clockwise, overlapping) can meet, when they
+/// only touch: on the supporting line of an edge of one of them with the other wholly on its
+/// closed outer side (exact predicates). Returns the segment (or point, `a == b`) that holds
+/// their common part, or `None` when they overlap with area.
+fn contact_part(t: &[[f64; 2]; 3], u: &[[f64; 2]; 3]) -> Option<([f64; 2], [f64; 2])> {
+    for (a, b) in [(t, u), (u, t)] {
+        for i in 0..3 {
+            let (p, q) = (a[i], a[(i + 1) % 3]);
+            let o = b.map(|v| orient(p, q, v));
+            if o.iter().any(|&x| x > 0.0) {
+                continue;
+            }
+            let on: Vec<[f64; 2]> = (0..3).filter(|&k| o[k] == 0.0).map(|k| b[k]).collect();
+            match on.len() {
+                // One vertex of `b` on the line, the rest strictly outside: that vertex.
+                1 => return Some((on[0], on[0])),
+                // An edge of `b` on the line: the common part lies on the edge `p q`, within
+                // the span of that edge (parameters widened a little against rounding).
+                2 => {
+                    let d = [q[0] - p[0], q[1] - p[1]];
+                    let dd = d[0] * d[0] + d[1] * d[1];
+                    let s = |v: [f64; 2]| ((v[0] - p[0]) * d[0] + (v[1] - p[1]) * d[1]) / dd;
+                    let (s0, s1) = (s(on[0]), s(on[1]));
+                    let lo = (s0.min(s1) - 1e-9).max(0.0);
+                    let hi = (s0.max(s1) + 1e-9).min(1.0);
+                    let at = |x: f64| [p[0] + x * d[0], p[1] + x * d[1]];
+                    return Some((at(lo), at(hi)));
+                }
+                _ => {}
+            }
+        }
+    }
+    None
+}
+
+/// Whether two overlapping free triangles of adjacent slices need no join: their common part
+/// lies in the union of their six collision discs (slice `k`'s three and slice `l`'s three),
+/// each shrunk by a margin that covers the clipping's rounding. Every one of those discs is in
+/// collision over its slice's whole closed orientation interval, so at the orientation both
+/// slices share: no free path crosses from one triangle to the other there (METHOD.md 2.5,
+/// 5b). Three tests, cheapest first: the common part inside one disc; a contact (the
+/// triangles only touch along a segment or at a point, decided by exact predicates) covered
+/// by the discs; the clipped common part covered piece by piece. `false` when in doubt.
+pub fn overlap_covered(t: &FreeTriangle, u: &FreeTriangle) -> bool {
+    let margin = join_margin(t, &u.p);
+    let discs = shrunk_discs(t, Some(u), margin);
+    if let Some((a, b)) = contact_part(&t.p, &u.p) {
+        return segment_covered(a, b, &discs);
+    }
     let poly = clip(&t.p, &u.p);
     if poly.is_empty() {
         return false;
     }
-    let scale =
-        t.p.iter()
-            .chain(u.p.iter())
-            .map(|v| v[0].abs().max(v[1].abs()))
-            .fold(1.0, f64::max);
-    let margin = 1e-9 * scale;
-    (0..3)
-        .map(|k| (t.p[k], t.rad[k]))
-        .chain((0..3).map(|k| (u.p[k], u.rad[k])))
-        .any(|(c, r)| {
-            let lim = r - margin;
-            lim > 0.0
-                && poly
-                    .iter()
-                    .all(|v| (v[0] - c[0]).powi(2) + (v[1] - c[1]).powi(2) < lim * lim)
-        })
+    if discs
+        .iter()
+        .any(|d| poly.iter().all(|&v| in_open_disc(v, d)))
+    {
+        return true;
+    }
+    let mut budget = JOIN_PIECES;
+    (1..poly.len().saturating_sub(1))
+        .all(|i| triangle_in_discs([poly[0], poly[i], poly[i + 1]], &discs, &mut budget))
+        && poly.len() >= 3
+}
+
+/// Whether a free triangle of one slice that is not inside the other slice's open hull needs
+/// no join with infinity: it lies in the closed hull, touching the boundary only at its own
+/// vertices (each inside its own collision disc) or along its own edges, each covered by its
+/// three discs (METHOD.md 2.5, 5b: the contact is in collision at the shared orientation).
+/// Exact predicates decide where it touches; `false` when in doubt.
+pub fn hull_contact_covered(t: &FreeTriangle, hull: &[[f64; 2]]) -> bool {
+    let n = hull.len();
+    if n < 3 {
+        return false;
+    }
+    let margin = join_margin(t, hull);
+    let discs = shrunk_discs(t, None, margin);
+    for i in 0..n {
+        let (p, q) = (hull[i], hull[(i + 1) % n]);
+        let o = t.p.map(|v| orient(p, q, v));
+        if o.iter().any(|&x| x < 0.0) {
+            // A vertex outside the closed hull: the triangle meets the outer face with area.
+            return false;
+        }
+        let on: Vec<usize> = (0..3).filter(|&k| o[k] == 0.0).collect();
+        let covered = match on.len() {
+            0 => true,
+            1 => discs.iter().any(|d| in_open_disc(t.p[on[0]], d)),
+            2 => segment_covered(t.p[on[0]], t.p[on[1]], &discs),
+            _ => false,
+        };
+        if !covered {
+            return false;
+        }
+    }
+    true
 }
 
 pub fn triangles_overlap(a: &[[f64; 2]; 3], b: &[[f64; 2]; 3]) -> bool {
@@ -282,7 +456,10 @@ pub fn slice_pair_joins(
     let mut outer = |a: &SliceFree, oa: u32, b: &SliceFree, uf: &mut Local| {
         for t in &a.triangles {
             let va = oa + t.comp;
-            if uf.find(va) != uf.find(inf) && !inside_open_hull_fast(&t.p, &b.hull, &b.hull_core) {
+            if uf.find(va) != uf.find(inf)
+                && !inside_open_hull_fast(&t.p, &b.hull, &b.hull_core)
+                && !hull_contact_covered(t, &b.hull)
+            {
                 uf.union(va, inf);
                 joins.push((va, inf));
             }
@@ -315,7 +492,7 @@ pub fn slice_pair_joins(
             if uf.find(va) == uf.find(vb) {
                 continue;
             }
-            if triangles_overlap(&t.p, &u.p) && !overlap_in_one_disc(t, u) {
+            if triangles_overlap(&t.p, &u.p) && !overlap_covered(t, u) {
                 uf.union(va, vb);
                 joins.push((va, vb));
             }
@@ -329,7 +506,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn overlap_inside_one_disc_is_certified_by_sampling() {
+    fn skipped_overlaps_are_certified_by_sampling() {
         use rand::{Rng, SeedableRng};
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
         let mut yes = 0;
@@ -342,7 +519,7 @@ mod tests {
                 })
             };
             let (t, u) = (tri(&mut rng), tri(&mut rng));
-            if !triangles_overlap(&t.p, &u.p) || !overlap_in_one_disc(&t, &u) {
+            if !triangles_overlap(&t.p, &u.p) || !overlap_covered(&t, &u) {
                 continue;
             }
             yes += 1;
@@ -360,6 +537,97 @@ mod tests {
             }
         }
         assert!(yes > 100, "{yes}");
+    }
+
+    fn tri(p: [[f64; 2]; 3], r: f64) -> FreeTriangle {
+        ccw(FreeTriangle {
+            p,
+            rad: [r; 3],
+            comp: 0,
+        })
+    }
+
+    #[test]
+    fn segment_cover_needs_every_point_strictly_inside() {
+        let d = |x: f64, r: f64| ([x, 0.0], r);
+        // Two unit discs 1.9 apart cover the segment between their centres, 2.0 apart do not
+        // (the touching point is free).
+        assert!(segment_covered(
+            [0.0, 0.0],
+            [1.9, 0.0],
+            &[d(0.0, 1.0), d(1.9, 1.0)]
+        ));
+        assert!(!segment_covered(
+            [0.0, 0.0],
+            [2.0, 0.0],
+            &[d(0.0, 1.0), d(2.0, 1.0)]
+        ));
+        // A gap in the middle, and an end left out.
+        let three = [d(0.0, 1.0), d(1.9, 1.0), d(4.0, 1.0)];
+        assert!(!segment_covered([0.0, 0.0], [4.0, 0.0], &three));
+        assert!(!segment_covered(
+            [-1.5, 0.0],
+            [1.0, 0.0],
+            &[d(0.0, 1.0), d(1.9, 1.0)]
+        ));
+        // Far from the origin, the same answers.
+        let o = 1e9;
+        let far = |x: f64| ([o + x, o], 1.0);
+        assert!(segment_covered([o, o], [o + 1.9, o], &[far(0.0), far(1.9)]));
+        assert!(!segment_covered(
+            [o, o],
+            [o + 2.0, o],
+            &[far(0.0), far(2.0)]
+        ));
+        // A point.
+        assert!(segment_covered([0.5, 0.0], [0.5, 0.0], &[d(0.0, 1.0)]));
+        assert!(!segment_covered([1.5, 0.0], [1.5, 0.0], &[d(0.0, 1.0)]));
+    }
+
+    #[test]
+    fn touching_triangles_need_no_join_only_where_the_contact_is_covered() {
+        // Two triangles on either side of the edge (0,0)-(1.6,0), as in two identical slices
+        // whose cells lie on either side of a blocked edge.
+        let a = tri([[0.0, 0.0], [1.6, 0.0], [0.8, 3.0]], 1.0);
+        let b = tri([[0.0, 0.0], [1.6, 0.0], [0.8, -3.0]], 1.0);
+        assert!(triangles_overlap(&a.p, &b.p));
+        assert!(
+            overlap_covered(&a, &b),
+            "blocked edge: the contact is covered"
+        );
+        // The same edge unblocked (radii 0.7: the middle 0.2 of the edge is free): join.
+        let a = tri(a.p, 0.7);
+        let b = tri(b.p, 0.7);
+        assert!(!overlap_covered(&a, &b));
+        // Touching at a vertex of one of them: covered by that vertex's own disc.
+        let c = tri([[1.6, 0.0], [3.0, -1.0], [3.0, 1.0]], 0.1);
+        let d = tri([[-2.0, -1.0], [1.6, 0.0], [-2.0, 1.0]], 0.1);
+        assert!(triangles_overlap(&c.p, &d.p));
+        assert!(overlap_covered(&c, &d));
+        // Overlapping with area, not covered: join.
+        let e = tri([[0.5, -1.0], [1.0, 1.0], [0.0, 1.0]], 0.1);
+        let f = tri([[0.5, 1.0], [0.0, -1.0], [1.0, -1.0]], 0.1);
+        assert!(!overlap_covered(&e, &f));
+        // ... and covered when one disc holds it all.
+        let g = tri(e.p, 3.0);
+        assert!(overlap_covered(&g, &f));
+    }
+
+    #[test]
+    fn hull_contact_is_covered_along_blocked_hull_edges_only() {
+        let hull = [[0.0, 0.0], [1.6, 0.0], [1.6, 3.0], [0.0, 3.0]];
+        // A triangle on the hull edge (0,0)-(1.6,0) with radius 1: that edge is covered.
+        let t = tri([[0.0, 0.0], [1.6, 0.0], [0.8, 1.0]], 1.0);
+        assert!(hull_contact_covered(&t, &hull));
+        // Radius 0.7: the middle of the edge touches the outer face freely.
+        assert!(!hull_contact_covered(&tri(t.p, 0.7), &hull));
+        // Touching the boundary at one vertex only.
+        let v = tri([[0.8, 0.0], [1.2, 1.0], [0.4, 1.0]], 0.01);
+        assert!(hull_contact_covered(&v, &hull));
+        // A vertex outside the closed hull: always joined.
+        let w = tri([[0.8, -0.1], [1.2, 1.0], [0.4, 1.0]], 5.0);
+        assert!(!hull_contact_covered(&w, &hull));
+        assert!(!hull_contact_covered(&t, &[]));
     }
 
     #[test]
