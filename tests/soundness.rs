@@ -681,3 +681,91 @@ fn blocked_edges_and_covered_triangles_lean_to_free_at_their_thresholds() {
     assert!(near_threshold > 50, "{near_threshold}");
     assert!(covered_seen > 400, "{covered_seen}");
 }
+
+#[test]
+fn removed_holes_lie_in_the_full_collision_set() {
+    // Boundary pruning removes holes (components inside the full collision set) and
+    // components with no free point; the checker proves every removed triangle against the
+    // full collision discs it computes itself. Scenes with many holes: the paper's workspace
+    // (R = 4 and 10).
+    for spec in ["paper:R=4", "paper:R=10"] {
+        let scene = load_scene(spec).unwrap();
+        let sol = build_slice_solution(&scene, &BTreeMap::new(), 2).unwrap();
+        let holes: usize = (0..sol.slice_count())
+            .map(|k| sol.slice_free(k).holes)
+            .sum();
+        assert!(holes > 0, "{spec}: no holes to check");
+        let problems: Vec<String> = (0..sol.slice_count())
+            .flat_map(|k| check::check_holes(&sol, k))
+            .collect();
+        assert_no_problems(spec, &problems);
+    }
+}
+
+#[test]
+fn mccarthy_coverage_and_collision_radius_hold_at_sampled_points() {
+    use cagebench::baselines::mccarthy::coverage::simplex_covered;
+    use cagebench::baselines::mccarthy::depth::{Depth, Penetration};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(31);
+    // Covered simplices (triangles and tetrahedra in 3-D): every sampled point of a simplex the
+    // test calls covered lies in one of its vertex balls.
+    let mut covered = 0;
+    for case in 0..600 {
+        let k = 3 + case % 2;
+        let xs: Vec<[f64; 3]> = (0..k)
+            .map(|_| [0, 1, 2].map(|_| rng.random_range(0.0..2.0)))
+            .collect();
+        let scale = rng.random_range(0.6..2.0);
+        let rs: Vec<f64> = (0..k).map(|_| scale * rng.random_range(0.5..1.5)).collect();
+        if !simplex_covered(&xs, &rs) {
+            continue;
+        }
+        covered += 1;
+        for _ in 0..400 {
+            let mut w: Vec<f64> = (0..k).map(|_| -rng.random::<f64>().max(1e-300).ln()).collect();
+            let sum: f64 = w.iter().sum();
+            w.iter_mut().for_each(|x| *x /= sum);
+            let p = [0, 1, 2].map(|a| (0..k).map(|i| w[i] * xs[i][a]).sum::<f64>());
+            let inside = (0..k).any(|i| {
+                (0..3).map(|a| (p[a] - xs[i][a]).powi(2)).sum::<f64>() < rs[i] * rs[i]
+            });
+            assert!(inside, "case {case}: {p:?} of {xs:?} (radii {rs:?}) is in no ball");
+        }
+    }
+    assert!(covered > 100, "{covered}");
+    // The certified collision radius: every pose moved by less than it (in the motion bound)
+    // still collides.
+    let scene = unequal_grid(3, &[]);
+    let ball = BallModel::new(&scene);
+    let rho = scene.object.rho();
+    for depth in [Depth::Pair, Depth::Union] {
+        let pen = Penetration::new(&scene.obstacles.discs, &scene.object.discs, depth, 1e-9);
+        let mut checked = 0;
+        for _ in 0..3000 {
+            let p = Pose::new(
+                rng.random_range(-6.0..6.0),
+                rng.random_range(-6.0..6.0),
+                rng.random_range(0.0..TAU),
+            );
+            let Some(pd) = pen.at(&p) else {
+                assert!(ball.signed_distance(&p) >= 0.0, "{p:?} collides, pen says free");
+                continue;
+            };
+            assert!(ball.signed_distance(&p) < 0.0, "{p:?} free, pen says {pd}");
+            for _ in 0..4 {
+                // A motion of bound just under pd: translation and rotation sharing it.
+                let a = rng.random_range(0.0..TAU);
+                let share = rng.random::<f64>();
+                let m = 0.999 * pd;
+                let (dt, dth) = (share * m, (1.0 - share) * m / rho.max(1e-12));
+                let q = Pose::new(p.x + dt * a.cos(), p.y + dt * a.sin(), p.theta + dth);
+                assert!(
+                    ball.signed_distance(&q) < 0.0,
+                    "{depth:?}: {p:?} has radius {pd}, {q:?} is free"
+                );
+                checked += 1;
+            }
+        }
+        assert!(checked > 1000, "{checked}");
+    }
+}
