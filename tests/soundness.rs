@@ -722,14 +722,18 @@ fn mccarthy_coverage_and_collision_radius_hold_at_sampled_points() {
         }
         covered += 1;
         for _ in 0..400 {
-            let mut w: Vec<f64> = (0..k).map(|_| -rng.random::<f64>().max(1e-300).ln()).collect();
+            let mut w: Vec<f64> = (0..k)
+                .map(|_| -rng.random::<f64>().max(1e-300).ln())
+                .collect();
             let sum: f64 = w.iter().sum();
             w.iter_mut().for_each(|x| *x /= sum);
             let p = [0, 1, 2].map(|a| (0..k).map(|i| w[i] * xs[i][a]).sum::<f64>());
-            let inside = (0..k).any(|i| {
-                (0..3).map(|a| (p[a] - xs[i][a]).powi(2)).sum::<f64>() < rs[i] * rs[i]
-            });
-            assert!(inside, "case {case}: {p:?} of {xs:?} (radii {rs:?}) is in no ball");
+            let inside = (0..k)
+                .any(|i| (0..3).map(|a| (p[a] - xs[i][a]).powi(2)).sum::<f64>() < rs[i] * rs[i]);
+            assert!(
+                inside,
+                "case {case}: {p:?} of {xs:?} (radii {rs:?}) is in no ball"
+            );
         }
     }
     assert!(covered > 100, "{covered}");
@@ -748,7 +752,10 @@ fn mccarthy_coverage_and_collision_radius_hold_at_sampled_points() {
                 rng.random_range(0.0..TAU),
             );
             let Some(pd) = pen.at(&p) else {
-                assert!(ball.signed_distance(&p) >= 0.0, "{p:?} collides, pen says free");
+                assert!(
+                    ball.signed_distance(&p) >= 0.0,
+                    "{p:?} collides, pen says free"
+                );
                 continue;
             };
             assert!(ball.signed_distance(&p) < 0.0, "{p:?} free, pen says {pd}");
