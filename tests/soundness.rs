@@ -776,3 +776,58 @@ fn mccarthy_coverage_and_collision_radius_hold_at_sampled_points() {
         assert!(checked > 1000, "{checked}");
     }
 }
+
+#[test]
+fn pruned_discs_and_the_hole_test_follow_the_full_collision_set() {
+    use cagebench::slice::boundary::BoundaryPruner;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
+    // Equal radii (boundary pruning applies), an object whose discs are off the axes and not
+    // symmetric about G, obstacles of radius 1.5 in a cluster.
+    let obstacles: Vec<Disc> = (0..60)
+        .map(|_| {
+            Disc::new(
+                rng.random_range(-8.0..8.0),
+                rng.random_range(-8.0..8.0),
+                1.5,
+            )
+        })
+        .collect();
+    let object = vec![
+        Disc::new(0.0, 0.0, 0.6),
+        Disc::new(1.3, 0.2, 0.6),
+        Disc::new(0.3, 1.1, 0.6),
+    ];
+    let scene = disc_scene("asymmetric", obstacles.clone(), object, &[]);
+    let sol = build_slice_solution(&scene, &params(&[("slices", "12")]), 1).unwrap();
+    let shrink = sol.partition().shrink;
+    let g = 0.6 - shrink;
+    let pruner = BoundaryPruner::new(&obstacles, g, g, 1_000_000, sol.tolerance());
+    let obj = &scene.object.discs;
+    for k in 0..sol.slice_count() {
+        let phi = sol.partition().slices[k].phi;
+        let full = check::full_collision_discs(&obstacles, obj, phi, shrink);
+        // Every triangulated disc is one of the full collision discs.
+        for d in sol.slice_discs(k) {
+            assert!(
+                full.iter()
+                    .any(|f| (f.x - d.x).abs() <= 1e-12 * (1.0 + f.x.abs())
+                        && (f.y - d.y).abs() <= 1e-12 * (1.0 + f.y.abs())
+                        && d.r <= f.r + 1e-12),
+                "slice {k}: kept disc {d:?} is no collision disc"
+            );
+        }
+        // The hole test answers `true` only inside the full collision set.
+        let mut inside = 0;
+        for _ in 0..2000 {
+            let (x, y) = (rng.random_range(-11.0..11.0), rng.random_range(-11.0..11.0));
+            if pruner.in_sigma(obj, phi, shrink, x, y) {
+                inside += 1;
+                assert!(
+                    full.iter().any(|f| (x - f.x).hypot(y - f.y) < f.r),
+                    "slice {k}: ({x}, {y}) called inside the collision set"
+                );
+            }
+        }
+        assert!(inside > 200, "slice {k}: {inside}");
+    }
+}
