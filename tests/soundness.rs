@@ -831,3 +831,161 @@ fn pruned_discs_and_the_hole_test_follow_the_full_collision_set() {
         assert!(inside > 200, "slice {k}: {inside}");
     }
 }
+
+#[test]
+fn cells_labels_hold_at_sampled_configurations() {
+    use cagebench::baselines::cells::{CellMethod, Label};
+    // FULL leaves collide everywhere and FREE leaves are free everywhere (ball model), at
+    // sampled configurations of each leaf's closed box (corners included).
+    let scene = unequal_grid(5, &[]);
+    let ball = BallModel::new(&scene);
+    let sol = CellMethod::default()
+        .prepare_cells(&scene, &params(&[("min_cell", "0.1")]))
+        .unwrap()
+        .build_cells(1)
+        .unwrap();
+    let f = &sol.sub.frame;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(6);
+    let (mut full, mut free) = (0, 0);
+    for (i, leaf) in sol.sub.leaves.iter().enumerate() {
+        if leaf.label == Label::Mixed || i % 3 != 0 {
+            continue;
+        }
+        let lo = [0, 1, 2].map(|a| f.coord(a, leaf.b.lo[a]));
+        let hi = [0, 1, 2].map(|a| f.coord(a, leaf.b.hi[a]));
+        for s in 0..6 {
+            let q: [f64; 3] = if s < 2 {
+                [0, 1, 2].map(|a| if s == 0 { lo[a] } else { hi[a] })
+            } else {
+                [0, 1, 2].map(|a| rng.random_range(lo[a]..=hi[a]))
+            };
+            let d = ball.signed_distance(&Pose::new(q[0], q[1], q[2]));
+            match leaf.label {
+                Label::Full => {
+                    full += 1;
+                    assert!(
+                        d < 0.0,
+                        "FULL leaf {i} has a free configuration {q:?} ({d})"
+                    );
+                }
+                _ => {
+                    free += 1;
+                    assert!(
+                        d > 0.0,
+                        "FREE leaf {i} has a colliding configuration {q:?} ({d})"
+                    );
+                }
+            }
+        }
+    }
+    assert!(full > 1000 && free > 1000, "{full} {free}");
+}
+
+#[test]
+fn skipped_joins_and_hull_shortcuts_hold_at_sampled_points() {
+    use cagebench::geometry::{orient, P2};
+    use cagebench::slice::graph::{ccw, hull_core, inside_open_hull_fast, overlap_covered};
+    use cagebench::slice::FreeTriangle;
+    let left = |a: [f64; 2], b: [f64; 2], p: [f64; 2]| {
+        orient(
+            &P2::new(a[0], a[1]),
+            &P2::new(b[0], b[1]),
+            &P2::new(p[0], p[1]),
+        )
+    };
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(12);
+    // A skipped join: every sampled point of the common part lies in one of the six discs.
+    let mut skipped = 0;
+    for case in 0..6000 {
+        let tri = |rng: &mut rand_chacha::ChaCha8Rng| {
+            ccw(FreeTriangle {
+                p: [0, 1, 2].map(|_| [rng.random_range(0.0..4.0), rng.random_range(0.0..4.0)]),
+                rad: [0, 1, 2].map(|_| rng.random_range(0.3..2.5)),
+                comp: 0,
+            })
+        };
+        let (t, mut u) = (tri(&mut rng), tri(&mut rng));
+        if case % 3 == 0 {
+            // Share an edge on the other side (touching triangles).
+            u.p = [
+                t.p[1],
+                t.p[0],
+                [rng.random_range(0.0..4.0), rng.random_range(0.0..4.0)],
+            ];
+            u = ccw(u);
+        }
+        if !overlap_covered(&t, &u) {
+            continue;
+        }
+        skipped += 1;
+        let discs: Vec<([f64; 2], f64)> = (0..3)
+            .map(|k| (t.p[k], t.rad[k]))
+            .chain((0..3).map(|k| (u.p[k], u.rad[k])))
+            .collect();
+        let in_both = |p: [f64; 2]| {
+            (0..3).all(|k| left(t.p[k], t.p[(k + 1) % 3], p) >= 0.0)
+                && (0..3).all(|k| left(u.p[k], u.p[(k + 1) % 3], p) >= 0.0)
+        };
+        let mut pts: Vec<[f64; 2]> = (0..400)
+            .map(|_| {
+                let (a, b) = (rng.random::<f64>(), rng.random::<f64>());
+                let (a, b) = if a + b > 1.0 {
+                    (1.0 - a, 1.0 - b)
+                } else {
+                    (a, b)
+                };
+                [0, 1]
+                    .map(|c| t.p[0][c] + a * (t.p[1][c] - t.p[0][c]) + b * (t.p[2][c] - t.p[0][c]))
+            })
+            .collect();
+        // Points on t's edges too (where touching triangles meet).
+        for k in 0..3 {
+            for j in 0..=40 {
+                let s = j as f64 / 40.0;
+                pts.push([0, 1].map(|c| t.p[k][c] + s * (t.p[(k + 1) % 3][c] - t.p[k][c])));
+            }
+        }
+        for p in pts.into_iter().filter(|&p| in_both(p)) {
+            assert!(
+                discs
+                    .iter()
+                    .any(|(c, r)| (p[0] - c[0]).hypot(p[1] - c[1]) < *r),
+                "case {case}: {p:?} in the common part of {t:?} and {u:?} is free"
+            );
+        }
+    }
+    assert!(skipped > 300, "{skipped}");
+    // The hull core: a rectangle strictly inside the hull; the fast open-hull test agrees
+    // with the brute-force one.
+    for n in [3usize, 5, 8, 40] {
+        let h: Vec<[f64; 2]> = (0..n)
+            .map(|k| {
+                let a = TAU * k as f64 / n as f64 + 0.3;
+                [7.0 * a.cos() + 100.0, 3.0 * a.sin() - 50.0]
+            })
+            .collect();
+        let core = hull_core(&h).expect("a core");
+        let inside = |p: [f64; 2]| (0..n).all(|i| left(h[i], h[(i + 1) % n], p) > 0.0);
+        for c in [
+            [core[0], core[1]],
+            [core[2], core[1]],
+            [core[2], core[3]],
+            [core[0], core[3]],
+        ] {
+            assert!(inside(c), "{n}: core corner {c:?} outside the hull");
+        }
+        for _ in 0..3000 {
+            let t: [[f64; 2]; 3] = [0, 1, 2].map(|_| {
+                [
+                    rng.random_range(92.0..108.0),
+                    rng.random_range(-54.0..-46.0),
+                ]
+            });
+            assert_eq!(
+                inside_open_hull_fast(&t, &h, &Some(core)),
+                t.iter().all(|&v| inside(v)),
+                "{n}: {t:?}"
+            );
+        }
+    }
+}
