@@ -9,11 +9,11 @@
 # mutants.out/ (the previous run moves to mutants.out.old/); the counts of caught, missed,
 # unviable and timed-out mutants from mutants.out/outcomes.json are printed at the end.
 #
-# Time: see the issue note (not measured here). About 1500 mutants; each costs an
-# incremental build of the library and the soundness test (~11 s on 2 busy cores for a
-# one-line change) plus one run of the suite, after a one-time build of the dependencies for
-# the unmutated baseline. The test timeout per mutant is 4 x the baseline suite time, at
-# least 60 s (config); `--timeout SECONDS` overrides it.
+# Time, measured on the 2-core machine: the unmutated baseline builds once (about 4.5 min),
+# then each mutant costs an incremental build (5-35 s) and one suite run (10-40 s). A 1/16
+# round-robin sample (`--shard 0/16 --sharding round-robin`, 94 mutants) took 45 min; the
+# whole set (about 1500 mutants) would take about 14 h. The test timeout per mutant is 4 x
+# the baseline suite time, at least 60 s (config); `--timeout SECONDS` overrides it.
 #
 # Usage: scripts/mutants.sh [CARGO-MUTANTS ARGS...]   (all arguments go to cargo mutants)
 #   scripts/mutants.sh --list                  # the selected mutants; nothing is built
