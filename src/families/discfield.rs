@@ -69,7 +69,7 @@
 
 use super::{Family, FamilyParam, FamilyParams};
 use crate::error::{Error, Result};
-use crate::geometry::{Bounds, Disc, Pose, P2};
+use crate::geometry::{Disc, Pose, P2};
 use crate::scene::{
     CoverSettings, DesignedTruth, Object, Obstacles, Probe, ReferencePoint, Region, Scene,
     SceneSource,
@@ -627,30 +627,21 @@ impl Family for Discfield {
             name: "outside".into(),
             bounded: false,
         });
-        let mut bounds: Bounds = ob.grown(1.0);
-        for p in &probes {
-            bounds.include_point(&P2::new(p.pose.x, p.pose.y));
-        }
-        let scene = Scene {
-            name: params.spec.clone(),
-            source: SceneSource::Family {
-                family: self.name().to_string(),
-                params: params.values.clone(),
-            },
-            bounds,
+        let scene = super::shapes::discs_scene(
+            self.name(),
+            params,
             obstacles,
             object,
-            cover: CoverSettings {
+            CoverSettings {
                 obstacle_radius: lay.r_max,
                 object_radius: lay.r,
             },
             probes,
-            truth: DesignedTruth {
+            DesignedTruth {
                 regions,
                 connected: Vec::new(),
             },
-            warnings: Vec::new(),
-        };
+        );
         check_truth_premises(&lay, &field, &scene)?;
         super::shapes::check_probes_free(&scene, 0.0)?;
         Ok(scene)

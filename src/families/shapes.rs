@@ -211,6 +211,37 @@ pub(crate) fn assemble(
     Ok(scene)
 }
 
+/// A discs-only family scene (the explicit obstacle discs and the object discs are the real
+/// geometry): bounds from the obstacles grown by 1 and the probes; probes not yet checked.
+pub(crate) fn discs_scene(
+    family: &str,
+    params: &FamilyParams,
+    obstacles: Obstacles,
+    object: Object,
+    cover: CoverSettings,
+    probes: Vec<Probe>,
+    truth: DesignedTruth,
+) -> Scene {
+    let mut bounds: Bounds = obstacles.bounds().grown(1.0);
+    for p in &probes {
+        bounds.include_point(&P2::new(p.pose.x, p.pose.y));
+    }
+    Scene {
+        name: params.spec.clone(),
+        source: SceneSource::Family {
+            family: family.to_string(),
+            params: params.values.clone(),
+        },
+        bounds,
+        obstacles,
+        object,
+        cover,
+        probes,
+        truth,
+        warnings: Vec::new(),
+    }
+}
+
 pub(crate) fn check_probes_free(scene: &Scene, margin: f64) -> Result<()> {
     let ball = BallModel::new(scene);
     let poly = scene.object.polygon.as_ref();

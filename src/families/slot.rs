@@ -30,7 +30,7 @@
 
 use super::{Family, FamilyParam, FamilyParams};
 use crate::error::Result;
-use crate::geometry::{Bounds, Disc, Pose, P2};
+use crate::geometry::{Disc, Pose, P2};
 use crate::scene::{
     CoverSettings, DesignedTruth, Object, Obstacles, Probe, ReferencePoint, Region, Scene,
     SceneSource,
@@ -280,27 +280,18 @@ impl Family for Slot {
         };
         let obstacles = Obstacles::new(Vec::new(), explicit, lay.big_r);
         let object = lay.object();
-        let mut bounds: Bounds = obstacles.bounds().grown(1.0);
-        for p in &probes {
-            bounds.include_point(&P2::new(p.pose.x, p.pose.y));
-        }
-        let scene = Scene {
-            name: params.spec.clone(),
-            source: SceneSource::Family {
-                family: self.name().to_string(),
-                params: params.values.clone(),
-            },
-            bounds,
+        let scene = super::shapes::discs_scene(
+            self.name(),
+            params,
             obstacles,
             object,
-            cover: CoverSettings {
+            CoverSettings {
                 obstacle_radius: lay.big_r,
                 object_radius: lay.r,
             },
             probes,
             truth,
-            warnings: Vec::new(),
-        };
+        );
         super::shapes::check_probes_free(&scene, 0.0)?;
         Ok(scene)
     }
