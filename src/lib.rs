@@ -8,6 +8,7 @@
 
 #[path = "../baselines/mod.rs"]
 pub mod baselines;
+pub mod cli;
 pub mod collision;
 pub mod cover;
 pub mod error;

@@ -12,13 +12,13 @@
 //! - [`table`] and [`plot`]: the paper's tables and figures, from the CSVs alone;
 //! - [`compare`]: regression tracking between two result folders;
 //! - [`truth_adapter`]: the one place that talks to [`crate::truth`];
-//! - [`cli`]: clap argument structs and entry points for the binary.
+//!
+//! The command-line front end of the harness is `crate::cli::harness`.
 //!
 //! The harness never special-cases a method: it hands each method its `key = value`
 //! parameters and records every resolved parameter that the method reports.
 
 pub mod case;
-pub mod cli;
 pub mod compare;
 pub mod merge;
 pub mod plot;

@@ -1,11 +1,10 @@
-//! Command-line arguments and entry points of the harness subcommands (`run`, `merge`,
-//! `table`, `plot`, `compare`). The binary adds one enum variant per struct here and calls
-//! the matching `main_*`; each returns the process exit code.
+//! The harness commands: `run`, `merge`, `table`, `plot`, `compare`. Each `main_*` returns
+//! the process exit code.
 
-use super::case::Shard;
-use super::run::{list_cases, run_suite, ProgressMode, RunOptions};
-use super::table::Format;
-use super::Registry;
+use crate::harness::case::Shard;
+use crate::harness::run::{list_cases, run_suite, ProgressMode, RunOptions};
+use crate::harness::table::Format;
+use crate::harness::Registry;
 use anyhow::Result;
 use std::path::PathBuf;
 
@@ -40,11 +39,12 @@ pub struct RunArgs {
     pub no_bar: bool,
 }
 
-pub fn main_run(args: &RunArgs) -> Result<i32> {
+pub fn main_run(args: &RunArgs, out: &mut String) -> Result<i32> {
     let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
     if args.list {
         for c in list_cases(&args.suite, shard, &Registry::standard())? {
-            println!("{}", c.id);
+            out.push_str(&c.id);
+            out.push('\n');
         }
         return Ok(0);
     }
@@ -53,7 +53,10 @@ pub fn main_run(args: &RunArgs) -> Result<i32> {
         .clone()
         .ok_or_else(|| anyhow::anyhow!("run: --out DIR is required"))?;
     let mut opts = RunOptions::new(&args.suite, out);
-    opts.workers = args.threads;
+    opts.workers = args
+        .threads
+        .map(|n| super::check_threads(n, "--threads"))
+        .transpose()?;
     opts.resume = args.resume;
     opts.force = args.force;
     opts.shard = shard;
@@ -90,7 +93,7 @@ pub struct MergeArgs {
 }
 
 pub fn main_merge(args: &MergeArgs) -> Result<i32> {
-    let s = super::merge::merge(&args.dirs, &args.out, args.force)?;
+    let s = crate::harness::merge::merge(&args.dirs, &args.out, args.force)?;
     eprintln!(
         "merged {} folder(s): {} case(s), {} run rows{} -> {}",
         s.folders,
@@ -117,11 +120,12 @@ pub struct TableArgs {
     pub format: Format,
 }
 
-pub fn main_table(args: &TableArgs) -> Result<i32> {
-    print!(
-        "{}",
-        super::table::table(&args.name, &args.dir, args.format)?
-    );
+pub fn main_table(args: &TableArgs, out: &mut String) -> Result<i32> {
+    out.push_str(&crate::harness::table::table(
+        &args.name,
+        &args.dir,
+        args.format,
+    )?);
     Ok(0)
 }
 
@@ -137,7 +141,7 @@ pub struct PlotArgs {
 }
 
 pub fn main_plot(args: &PlotArgs) -> Result<i32> {
-    super::plot::plot(&args.name, &args.dir, &args.out)?;
+    crate::harness::plot::plot(&args.name, &args.dir, &args.out)?;
     eprintln!("wrote {}", args.out.display());
     Ok(0)
 }
@@ -158,12 +162,12 @@ pub struct CompareArgs {
 }
 
 /// Prints the markdown summary; exit code 1 on any regression.
-pub fn main_compare(args: &CompareArgs) -> Result<i32> {
-    let opts = super::compare::CompareOptions {
+pub fn main_compare(args: &CompareArgs, out: &mut String) -> Result<i32> {
+    let opts = crate::harness::compare::CompareOptions {
         time_tolerance: args.time_tolerance,
         min_time_ms: args.min_time_ms,
     };
-    let o = super::compare::compare_with(&args.old, &args.new, &opts)?;
-    print!("{}", o.markdown);
+    let o = crate::harness::compare::compare_with(&args.old, &args.new, &opts)?;
+    out.push_str(&o.markdown);
     Ok(if o.ok { 0 } else { 1 })
 }
