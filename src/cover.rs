@@ -65,6 +65,31 @@ impl CoverResult {
     }
 }
 
+/// An upper estimate of the candidates [`inner_cover`] generates for this polygon (edge
+/// samples, reflex arcs, the interior grid), from its size alone: what the cover would
+/// allocate, checked against [`crate::limits`] before any work.
+pub fn cover_estimate(polygon: &Polygon, params: &CoverParameters) -> f64 {
+    let r = params.radius;
+    let step = params.boundary_spacing * r;
+    let verts = polygon.vertices();
+    let n = verts.len();
+    let mut count = 0.0;
+    for i in 0..n {
+        let len = (verts[(i + 1) % n] - verts[i]).norm();
+        // Edge samples, the convex corner, and at most a full turn of reflex arc.
+        count += len / step + 3.0 + std::f64::consts::TAU * r / step;
+    }
+    if params.fill_interior {
+        let bb = polygon.bounds();
+        count += (bb.height() / (1.5 * r) + 1.0) * (bb.width() / (3f64.sqrt() * r) + 2.0);
+    }
+    if count.is_finite() {
+        count
+    } else {
+        f64::INFINITY
+    }
+}
+
 /// Inner cover of a valid simple polygon.
 pub fn inner_cover(polygon: &Polygon, params: &CoverParameters) -> CoverResult {
     let r = params.radius;

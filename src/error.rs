@@ -78,6 +78,9 @@ pub enum Error {
         scene: String,
         reason: String,
     },
+    /// An input refused before any work by a resource limit ([`crate::limits`]).
+    #[error("{0}")]
+    Limit(String),
     #[error("{0}")]
     Other(String),
 }

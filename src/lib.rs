@@ -16,6 +16,7 @@ pub mod families;
 pub mod geometry;
 pub mod harness;
 pub mod interop;
+pub mod limits;
 pub mod method;
 pub mod render;
 pub mod scene;

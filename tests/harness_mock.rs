@@ -288,7 +288,12 @@ fn compare_catches_each_kind_of_regression() {
             x.total_ms = Some(10.0);
         }
     });
-    let o = CompareOptions::default();
+    // Time gated here, so that a slower case is a regression; see
+    // `time_is_advisory_by_default_and_nothing_compared_never_passes` for the default.
+    let o = CompareOptions {
+        time_gate: true,
+        ..CompareOptions::default()
+    };
     let same_run = tmp.path().join("same");
     copy_dir(&base, &same_run);
     let c = compare_with(&base, &same_run, &o).unwrap();
@@ -530,4 +535,76 @@ fn suite_errors_name_file_field_and_value() {
         "{}",
         a[0].id
     );
+}
+
+#[test]
+fn time_is_advisory_by_default_and_nothing_compared_never_passes() {
+    use cagebench::harness::compare::CompareStatus;
+    let tmp = tempfile::tempdir().unwrap();
+    let suite = write_suite(tmp.path(), "s", SUITE);
+    let old = tmp.path().join("old");
+    run_suite_with(&opts(&suite, &old), &registry()).unwrap();
+    let timed_case = Results::load(&old).unwrap().runs[0].case_id.clone();
+    let slow = |ms: f64, dir: &std::path::Path| {
+        let id = timed_case.clone();
+        doctored(&old, dir, move |r| {
+            for x in r.runs.iter_mut().filter(|x| x.case_id == id) {
+                x.total_ms = Some(ms);
+            }
+        });
+    };
+    let (base, slower) = (tmp.path().join("base"), tmp.path().join("slower"));
+    slow(10.0, &base);
+    slow(30.0, &slower);
+    // Three times slower: advisory by default (listed, passing), a regression when gated.
+    let c = compare_with(&base, &slower, &CompareOptions::default()).unwrap();
+    assert_eq!(c.status, CompareStatus::Pass, "{}", c.markdown);
+    assert!(
+        c.advisories.iter().any(|r| r.check == "time"),
+        "{}",
+        c.markdown
+    );
+    assert!(c.markdown.contains("advisory"), "{}", c.markdown);
+    let gated = CompareOptions {
+        time_gate: true,
+        ..CompareOptions::default()
+    };
+    let c = compare_with(&base, &slower, &gated).unwrap();
+    assert_eq!(c.status, CompareStatus::Regressed, "{}", c.markdown);
+
+    // A header-only candidate, and a folder of another suite: nothing compared, never PASS.
+    let empty = tmp.path().join("empty");
+    doctored(&old, &empty, |r| {
+        r.runs.clear();
+        r.pairs.clear();
+        r.components.clear();
+    });
+    let c = compare_with(&base, &empty, &CompareOptions::default()).unwrap();
+    assert!(
+        matches!(c.status, CompareStatus::NothingCompared(_)),
+        "{}",
+        c.markdown
+    );
+    assert!(!c.ok && !c.markdown.contains("**PASS**"), "{}", c.markdown);
+    let other_suite = write_suite(
+        tmp.path(),
+        "t",
+        &SUITE.replace("\"mock-suite\"", "\"other-suite\""),
+    );
+    let other = tmp.path().join("other");
+    run_suite_with(&opts(&other_suite, &other), &registry()).unwrap();
+    let c = compare_with(&base, &other, &CompareOptions::default()).unwrap();
+    assert!(
+        matches!(&c.status, CompareStatus::NothingCompared(w) if w.contains("different suites")),
+        "{}",
+        c.markdown
+    );
+    // Tolerances that cannot be judged are refused.
+    for bad in [f64::NAN, -1.0, 0.0, f64::INFINITY] {
+        let o = CompareOptions {
+            time_tolerance: bad,
+            ..CompareOptions::default()
+        };
+        assert!(compare_with(&base, &base, &o).is_err(), "{bad}");
+    }
 }

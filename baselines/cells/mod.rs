@@ -140,6 +140,14 @@ impl CellMethod {
         if max_cells == 0 {
             return Err(reader.reject("max_cells", max_cells, "must be at least 1"));
         }
+        if let Err(e) = crate::limits::check_count(
+            "the cell budget",
+            "cells",
+            max_cells as f64,
+            crate::limits::BYTES_PER_CELL,
+        ) {
+            return Err(reader.reject("max_cells", max_cells, e));
+        }
         let geometry = match reader.choice("geometry", &["ball", "polygons"])?.as_deref() {
             Some("polygons") => CellGeometry::Polygons,
             _ => CellGeometry::Ball,

@@ -135,8 +135,13 @@ impl McCarthyMethod {
         if samples == 0 {
             return Err(rd.reject("samples", 0, "must be at least 1"));
         }
-        if samples > 20_000_000 {
-            return Err(rd.reject("samples", samples, "at most 20000000"));
+        if let Err(e) = crate::limits::check_count(
+            "McCarthy samples",
+            "samples",
+            samples as f64,
+            crate::limits::BYTES_PER_SAMPLE,
+        ) {
+            return Err(rd.reject("samples", samples, e));
         }
         let seed = rd.u64("seed")?.unwrap_or(0);
         let sampler = match rd.choice("sampler", &["uniform", "halton"])?.as_deref() {

@@ -146,7 +146,7 @@ pub fn main_plot(args: &PlotArgs) -> Result<i32> {
     Ok(0)
 }
 
-/// `cagebench compare OLD NEW [--time-tolerance 1.25] [--min-time-ms 5]`
+/// `cagebench compare OLD NEW [--time-tolerance 1.25] [--min-time-ms 5] [--time-gate]`
 #[derive(clap::Args, Clone, Debug)]
 pub struct CompareArgs {
     /// Reference result folder.
@@ -154,20 +154,45 @@ pub struct CompareArgs {
     /// New result folder.
     pub new: PathBuf,
     /// Largest allowed ratio of median times, new / old.
-    #[arg(long, default_value_t = 1.25)]
+    #[arg(long, default_value_t = 1.25, allow_hyphen_values = true)]
     pub time_tolerance: f64,
     /// Cases whose old median time is below this (ms) are not timed.
-    #[arg(long, default_value_t = 5.0)]
+    #[arg(long, default_value_t = 5.0, allow_hyphen_values = true)]
     pub min_time_ms: f64,
+    /// Fail on time ratios above the tolerance (default: time ratios are advisory, since a
+    /// reference from another or a loaded machine says little about this one's speed).
+    #[arg(long)]
+    pub time_gate: bool,
 }
 
-/// Prints the markdown summary; exit code 1 on any regression.
+/// Exit code of `compare` when nothing could be compared (different suites, no matching case,
+/// an empty or unreadable folder).
+pub const EXIT_NOTHING_COMPARED: i32 = 3;
+
+/// Prints the markdown summary; exit 0 when at least one case was compared and nothing
+/// regressed, 1 on a regression, 3 when nothing could be compared.
 pub fn main_compare(args: &CompareArgs, out: &mut String) -> Result<i32> {
+    use crate::harness::compare::CompareStatus;
     let opts = crate::harness::compare::CompareOptions {
         time_tolerance: args.time_tolerance,
         min_time_ms: args.min_time_ms,
+        time_gate: args.time_gate,
     };
-    let o = crate::harness::compare::compare_with(&args.old, &args.new, &opts)?;
+    opts.check()?;
+    let o = match crate::harness::compare::compare_with(&args.old, &args.new, &opts) {
+        Ok(o) => o,
+        Err(e) => {
+            eprintln!("error: nothing compared: {e}");
+            return Ok(EXIT_NOTHING_COMPARED);
+        }
+    };
     out.push_str(&o.markdown);
-    Ok(if o.ok { 0 } else { 1 })
+    Ok(match o.status {
+        CompareStatus::Pass => 0,
+        CompareStatus::Regressed => 1,
+        CompareStatus::NothingCompared(why) => {
+            eprintln!("error: nothing compared: {why}");
+            EXIT_NOTHING_COMPARED
+        }
+    })
 }

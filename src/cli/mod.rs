@@ -33,6 +33,13 @@ pub(crate) use outln;
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
+    /// Raise or lower a resource limit, KEY=VALUE (repeatable; keys: discs, vertices,
+    /// centres, cells, samples, cases, memory, coordinate; see ARCHITECTURE.md "Limits").
+    #[arg(long = "limit", value_name = "KEY=VALUE", global = true)]
+    pub limits: Vec<String>,
+    /// The memory an input may be estimated to need, e.g. 16G (default 8G).
+    #[arg(long, value_name = "SIZE", global = true)]
+    pub max_memory: Option<String>,
 }
 
 #[derive(Subcommand)]
@@ -71,6 +78,16 @@ pub enum Command {
 
 /// Runs one command; standard output goes into `out`, the result is the exit code.
 pub fn run(cli: Cli, out: &mut String) -> Result<i32> {
+    let mut limits = crate::limits::current();
+    for kv in &cli.limits {
+        limits.apply(kv).map_err(anyhow::Error::msg)?;
+    }
+    if let Some(m) = &cli.max_memory {
+        limits
+            .apply(&format!("memory={m}"))
+            .map_err(|_| anyhow::anyhow!("--max-memory `{m}`: expected a size such as 16G"))?;
+    }
+    crate::limits::set(limits);
     match cli.command {
         Command::Scenes(a) => catalog::scenes(&a, out),
         Command::Methods(a) => catalog::methods(&a, out),

@@ -188,6 +188,13 @@ pub fn build_family(spec: &str) -> Result<Scene> {
 /// Resolves a `SCENE` argument: an OMPL.app problem (`.cfg`), an exported instance (`.json`),
 /// a scene file (`.toml`), else a family spec.
 pub fn load_scene(spec: &str) -> Result<Scene> {
+    let scene = load_scene_unchecked(spec)?;
+    crate::limits::check_scene(&scene)?;
+    Ok(scene)
+}
+
+/// [`load_scene`] without the scene-level limit check ([`crate::limits::check_scene`]).
+fn load_scene_unchecked(spec: &str) -> Result<Scene> {
     let path = std::path::Path::new(spec);
     if spec.ends_with(".cfg") {
         return crate::interop::ompl_problem::load_ompl_scene(path, None);
@@ -198,6 +205,12 @@ pub fn load_scene(spec: &str) -> Result<Scene> {
     let looks_like_file = spec.ends_with(".toml") || path.is_file();
     if looks_like_file {
         return crate::scene::load_scene_file(path);
+    }
+    if path.is_dir() {
+        return Err(Error::Other(format!(
+            "{spec}: is a folder; SCENE is a scene file (.toml, .json, .cfg) or a family spec \
+             such as `paper:R=4` (see `cagebench scenes`)"
+        )));
     }
     build_family(spec)
 }

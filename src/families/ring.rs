@@ -141,6 +141,14 @@ impl Family for Ring {
             ));
         }
         let outer = inner + thickness;
+        // The arcs' chord count, before any vertex is made.
+        crate::limits::check_count(
+            "the ring's polygons",
+            "vertices",
+            2.0 * TAU * outer / chord + 8.0 * (gaps as f64 + 3.0),
+            crate::limits::BYTES_PER_DISC,
+        )
+        .map_err(|e| params.reject(if r < 1e-2 { "r" } else { "inner" }, e))?;
         if gaps > 0 {
             if gap >= inner {
                 return Err(params.reject("gap", format!("must be below the inner radius {inner}")));

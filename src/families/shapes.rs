@@ -180,7 +180,8 @@ pub(crate) fn assemble(
             )));
         }
     }
-    let obstacles = Obstacles::new(parts.polygons, parts.explicit, parts.big_r);
+    let obstacles = Obstacles::try_new(parts.polygons, parts.explicit, parts.big_r)
+        .map_err(|e| Error::Limit(format!("scene `{spec}`: {e}")))?;
     let warnings = Scene::cover_warnings(&obstacles, parts.big_r);
     let object = parts.bar.object();
     let mut bounds: Bounds = obstacles.bounds().grown(parts.bounds_margin);

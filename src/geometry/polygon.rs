@@ -214,28 +214,48 @@ impl Polygon {
             return out;
         }
         // Non-adjacent edges must not meet; adjacent edges must meet only at their shared vertex.
-        for i in 0..n {
+        // Only edges whose bounding boxes overlap can meet: a sweep in x over the edges' boxes
+        // finds those pairs (near-linear for the long arcs of generated scenes).
+        let edge_box = |i: usize| {
             let (a, b) = (self.vertices[i], self.vertices[(i + 1) % n]);
-            for j in (i + 1)..n {
-                let (c, d) = (self.vertices[j], self.vertices[(j + 1) % n]);
-                let adjacent = j == i + 1 || (i == 0 && j == n - 1);
-                if adjacent {
-                    // Shared vertex: fold-back (collinear overlap) is the only failure.
-                    let (shared, other_a, other_b) = if j == i + 1 { (b, a, d) } else { (a, b, c) };
-                    if orient(&other_a, &shared, &other_b) == 0.0
-                        && (other_a - shared).dot(&(other_b - shared)) > 0.0
-                    {
-                        out.push(PolygonProblem::SelfIntersection {
-                            edge_a: i,
-                            edge_b: j,
-                        });
-                    }
-                } else if segments_intersect(&a, &b, &c, &d) {
+            (a.x.min(b.x), a.x.max(b.x), a.y.min(b.y), a.y.max(b.y))
+        };
+        let boxes: Vec<(f64, f64, f64, f64)> = (0..n).map(edge_box).collect();
+        let mut order: Vec<usize> = (0..n).collect();
+        order.sort_by(|&p, &q| boxes[p].0.total_cmp(&boxes[q].0));
+        let mut pairs = Vec::new();
+        for (k, &p) in order.iter().enumerate() {
+            for &q in &order[k + 1..] {
+                if boxes[q].0 > boxes[p].1 {
+                    break;
+                }
+                if boxes[q].2 <= boxes[p].3 && boxes[p].2 <= boxes[q].3 {
+                    pairs.push((p.min(q), p.max(q)));
+                }
+            }
+        }
+        // Adjacent edges always share a vertex, so their boxes always meet.
+        pairs.sort_unstable();
+        for (i, j) in pairs {
+            let (a, b) = (self.vertices[i], self.vertices[(i + 1) % n]);
+            let (c, d) = (self.vertices[j], self.vertices[(j + 1) % n]);
+            let adjacent = j == i + 1 || (i == 0 && j == n - 1);
+            if adjacent {
+                // Shared vertex: fold-back (collinear overlap) is the only failure.
+                let (shared, other_a, other_b) = if j == i + 1 { (b, a, d) } else { (a, b, c) };
+                if orient(&other_a, &shared, &other_b) == 0.0
+                    && (other_a - shared).dot(&(other_b - shared)) > 0.0
+                {
                     out.push(PolygonProblem::SelfIntersection {
                         edge_a: i,
                         edge_b: j,
                     });
                 }
+            } else if segments_intersect(&a, &b, &c, &d) {
+                out.push(PolygonProblem::SelfIntersection {
+                    edge_a: i,
+                    edge_b: j,
+                });
             }
         }
         if out.is_empty() && self.signed_area() == 0.0 {

@@ -186,6 +186,31 @@ fn method_instances(entry: &MethodEntry) -> Vec<MethodInstance> {
 /// methods or keys, and on two cases with the same id.
 pub fn expand(suite: &Suite, registry: &Registry) -> Result<Vec<Case>> {
     suite.check(registry)?;
+    // The grid's size from its axes alone, before any case is made.
+    let points = |grid: &[(String, Vec<String>)]| {
+        grid.iter()
+            .map(|(_, v)| v.len().max(1) as f64)
+            .product::<f64>()
+    };
+    let scenes: f64 = suite
+        .scenes
+        .iter()
+        .map(|s| match &s.source {
+            SceneSource::Family(_) => points(&s.grid),
+            _ => 1.0,
+        })
+        .sum();
+    let methods: f64 = suite.methods.iter().map(|m| points(&m.grid)).sum();
+    crate::limits::check_count(
+        &format!(
+            "suite {}: {scenes} scene(s) x {methods} method setting(s)",
+            suite.file
+        ),
+        "cases",
+        scenes * methods,
+        512.0,
+    )
+    .map_err(crate::error::Error::Limit)?;
     let mut cases = Vec::new();
     let mut seen = BTreeSet::new();
     for (si, s) in suite.scenes.iter().enumerate() {

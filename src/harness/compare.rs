@@ -7,9 +7,16 @@
 //! - a case that ran in the old folder and fails in the new;
 //! - fewer components found, lower completeness, fewer probe pairs proved disconnected or
 //!   fewer probes proved caged, for the same case;
-//! - a median total time ratio new / old above the tolerance, for cases whose old median is
-//!   at least `min_time_ms` (shorter ones are too noisy to time).
+//! - with `time_gate` only: a median total time ratio new / old above the tolerance, for cases
+//!   whose old median is at least `min_time_ms` (shorter ones are too noisy to time). Without
+//!   it the time ratios are advisory (listed, never failing): a reference measured on another
+//!   or a differently loaded machine says little about this one's speed, and a slower machine
+//!   would otherwise fail on time alone.
 //!
+//! It passes only when at least one case was compared and nothing regressed; a soundness
+//! violation in the new folder fails it whatever else matches. When nothing can
+//! be compared (the suites differ, no case id matches, a folder holds no run) the outcome is
+//! [`CompareStatus::NothingCompared`], which the command line reports with its own exit code.
 //! A markdown summary is produced either way.
 
 use super::median;
@@ -26,6 +33,8 @@ pub struct CompareOptions {
     pub time_tolerance: f64,
     /// Cases with an old median total time below this (ms) are not timed.
     pub min_time_ms: f64,
+    /// Fail on time ratios above the tolerance (otherwise they are advisory).
+    pub time_gate: bool,
 }
 
 impl Default for CompareOptions {
@@ -33,7 +42,27 @@ impl Default for CompareOptions {
         CompareOptions {
             time_tolerance: 1.25,
             min_time_ms: 5.0,
+            time_gate: false,
         }
+    }
+}
+
+impl CompareOptions {
+    /// Refuses NaN, infinite or non-positive tolerances and negative minimum times.
+    pub fn check(&self) -> Result<()> {
+        if !(self.time_tolerance.is_finite() && self.time_tolerance > 0.0) {
+            return Err(crate::error::Error::Other(format!(
+                "--time-tolerance {}: must be a positive finite ratio (e.g. 1.25)",
+                self.time_tolerance
+            )));
+        }
+        if !(self.min_time_ms.is_finite() && self.min_time_ms >= 0.0) {
+            return Err(crate::error::Error::Other(format!(
+                "--min-time-ms {}: must be a finite number of milliseconds, at least 0",
+                self.min_time_ms
+            )));
+        }
+        Ok(())
     }
 }
 
@@ -47,11 +76,28 @@ pub struct Regression {
     pub new: String,
 }
 
+/// What a comparison found.
+#[derive(Clone, Debug, PartialEq)]
+pub enum CompareStatus {
+    /// At least one case compared, nothing regressed.
+    Pass,
+    /// Some check failed.
+    Regressed,
+    /// Nothing could be compared; the reason.
+    NothingCompared(String),
+}
+
 /// The verdict of a comparison.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CompareOutcome {
+    /// `status == Pass`.
     pub ok: bool,
+    pub status: CompareStatus,
+    /// Cases present (by id) in both folders.
+    pub matched: usize,
     pub regressions: Vec<Regression>,
+    /// Time ratios above the tolerance when the time gate is off.
+    pub advisories: Vec<Regression>,
     pub markdown: String,
 }
 
@@ -84,21 +130,32 @@ pub fn compare_with(
     new_dir: &Path,
     opts: &CompareOptions,
 ) -> Result<CompareOutcome> {
+    opts.check()?;
     let old = Results::load(old_dir)?;
     let new = Results::load(new_dir)?;
+    let suites = match (read_meta(old_dir), read_meta(new_dir)) {
+        (Ok(a), Ok(b)) => Some((a.suite_name, b.suite_name)),
+        _ => None,
+    };
     let old_cases: BTreeMap<String, CaseRuns> = by_case(&old)
         .into_iter()
         .map(|c| (c.first.case_id.clone(), c))
         .collect();
     let new_cases: Vec<CaseRuns> = by_case(&new);
     let mut regs: Vec<Regression> = Vec::new();
+    let mut advisories: Vec<Regression> = Vec::new();
     let mut push = |case: &str, check: &'static str, old: String, new: String| {
-        regs.push(Regression {
+        let r = Regression {
             case_id: case.to_string(),
             check,
             old,
             new,
-        })
+        };
+        if check == "time" && !opts.time_gate {
+            advisories.push(r);
+        } else {
+            regs.push(r);
+        }
     };
 
     // Soundness: every new case, whether or not the old folder has it.
@@ -210,7 +267,31 @@ pub fn compare_with(
         .filter(|c| !old_cases.contains_key(&c.first.case_id))
         .count();
 
-    let ok = regs.is_empty();
+    // A soundness violation in the new folder is a regression whatever else matches.
+    let unsound = regs.iter().any(|r| r.check == "soundness");
+    let status = match &suites {
+        _ if unsound => CompareStatus::Regressed,
+        Some((a, b)) if a != b => CompareStatus::NothingCompared(format!(
+            "the folders hold different suites (`{a}` and `{b}`)"
+        )),
+        _ if old.runs.is_empty() => {
+            CompareStatus::NothingCompared(format!("{} holds no run", old_dir.display()))
+        }
+        _ if new.runs.is_empty() => {
+            CompareStatus::NothingCompared(format!("{} holds no run", new_dir.display()))
+        }
+        _ if matched == 0 => CompareStatus::NothingCompared(
+            "no case id of the new folder is in the old one".to_string(),
+        ),
+        _ if !regs.is_empty() => CompareStatus::Regressed,
+        _ => CompareStatus::Pass,
+    };
+    if matched == 0 {
+        // Nothing but soundness is judged without a matching case.
+        regs.retain(|r| r.check == "soundness");
+        advisories.clear();
+    }
+    let ok = status == CompareStatus::Pass;
     let mut md = String::from("## cagebench compare\n\n");
     let describe = |d: &Path| match read_meta(d) {
         Ok(m) => format!(
@@ -241,15 +322,28 @@ pub fn compare_with(
         ));
     }
     md.push_str(&format!(
-        "\n**{}**{}\n",
-        if ok { "PASS" } else { "FAIL" },
-        if ok {
-            String::new()
+        "- time checks: {}\n",
+        if opts.time_gate {
+            "gating (a ratio above the tolerance fails)"
         } else {
-            format!(": {} regression(s)", regs.len())
+            "advisory (pass --time-gate to fail on them)"
         }
     ));
-    if !ok {
+    md.push_str(&match &status {
+        CompareStatus::Pass => "\n**PASS**\n".to_string(),
+        CompareStatus::Regressed => format!("\n**FAIL**: {} regression(s)\n", regs.len()),
+        CompareStatus::NothingCompared(why) => format!("\n**NOTHING COMPARED**: {why}\n"),
+    });
+    if !advisories.is_empty() {
+        md.push_str(&format!(
+            "\nTime ratios above x{:.2} (advisory):\n\n| case | old | new |\n|---|---|---|\n",
+            opts.time_tolerance
+        ));
+        for r in &advisories {
+            md.push_str(&format!("| `{}` | {} | {} |\n", r.case_id, r.old, r.new));
+        }
+    }
+    if status == CompareStatus::Regressed {
         let mut counts: BTreeMap<&str, usize> = BTreeMap::new();
         for r in &regs {
             *counts.entry(r.check).or_default() += 1;
@@ -278,7 +372,10 @@ pub fn compare_with(
     }
     Ok(CompareOutcome {
         ok,
+        status,
+        matched,
         regressions: regs,
+        advisories,
         markdown: md,
     })
 }

@@ -133,7 +133,11 @@ pub struct ComponentRow {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Meta {
     pub cagebench_version: String,
+    /// The commit the binary was built from (baked in at build time), or `unknown`.
     pub git_commit: String,
+    /// `true` when that build had uncommitted changes, `false`, or `unknown`.
+    #[serde(default = "unknown")]
+    pub git_dirty: String,
     pub host: String,
     pub cpu: String,
     /// Cases run at the same time.
@@ -162,6 +166,13 @@ pub struct Meta {
     /// For merged folders: every host involved.
     #[serde(default)]
     pub hosts: Vec<String>,
+    /// The resource limits in force ([`crate::limits`]).
+    #[serde(default)]
+    pub limits: Option<crate::limits::Limits>,
+}
+
+fn unknown() -> String {
+    "unknown".to_string()
 }
 
 /// Writes a parameter map as `key=value;...`.
@@ -388,16 +399,15 @@ pub fn write_meta(dir: &Path, meta: &Meta) -> Result<()> {
     std::fs::rename(&tmp, &file).map_err(|e| io(&file, e))
 }
 
-/// The git commit of the working directory (`git rev-parse HEAD`), or `unknown`.
+/// The git commit this binary was built from (baked in by build.rs), or `unknown`.
 pub fn git_commit() -> String {
-    std::process::Command::new("git")
-        .args(["rev-parse", "HEAD"])
-        .output()
-        .ok()
-        .filter(|o| o.status.success())
-        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
-        .filter(|s| !s.is_empty())
-        .unwrap_or_else(|| "unknown".to_string())
+    env!("CAGEBENCH_GIT_COMMIT").to_string()
+}
+
+/// Whether the source tree had uncommitted changes to tracked files when this binary was
+/// built: `true`, `false` or `unknown` (baked in by build.rs).
+pub fn git_dirty() -> String {
+    env!("CAGEBENCH_GIT_DIRTY").to_string()
 }
 
 /// The host name, or `unknown`.

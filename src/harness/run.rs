@@ -491,6 +491,7 @@ fn prepare_folder(
             &meta.cagebench_version,
         ),
         ("git_commit", &old.git_commit, &meta.git_commit),
+        ("git_dirty", &old.git_dirty, &meta.git_dirty),
     ] {
         if a != b {
             return Err(Error::Other(format!(
@@ -674,6 +675,8 @@ pub fn run_suite_with(opts: &RunOptions, registry: &Registry) -> Result<RunSumma
         resumed_at: Vec::new(),
         merged_from: Vec::new(),
         hosts: Vec::new(),
+        git_dirty: rows::git_dirty(),
+        limits: Some(crate::limits::current()),
     };
     let (finished, old) = prepare_folder(opts, &suite, &meta)?;
     let meta = match old {

@@ -240,11 +240,13 @@ fn exact_value(text: &str) -> std::result::Result<serde_json::Value, serde_json:
         }
     }
     let mut v: serde_json::Value = serde_json::from_str(&quoted)?;
-    unmark(&mut v);
+    unmark(&mut v).map_err(<serde_json::Error as serde::de::Error>::custom)?;
     Ok(v)
 }
 
-fn unmark(v: &mut serde_json::Value) {
+/// Turns the marked strings back into numbers; a token that is no finite JSON number (`1e400`,
+/// a lone `-`) is an error naming it.
+fn unmark(v: &mut serde_json::Value) -> std::result::Result<(), String> {
     use serde_json::{Number, Value};
     match v {
         Value::String(s) => {
@@ -258,15 +260,17 @@ fn unmark(v: &mut serde_json::Value) {
                         .ok()
                         .or_else(|| t.parse::<f64>().ok().and_then(Number::from_f64))
                 };
-                if let Some(n) = n {
-                    *v = Value::Number(n);
+                match n {
+                    Some(n) => *v = Value::Number(n),
+                    None => return Err(format!("the number `{t}` is not a finite double")),
                 }
             }
         }
-        Value::Array(a) => a.iter_mut().for_each(unmark),
-        Value::Object(o) => o.values_mut().for_each(unmark),
+        Value::Array(a) => a.iter_mut().try_for_each(unmark)?,
+        Value::Object(o) => o.values_mut().try_for_each(unmark)?,
         _ => {}
     }
+    Ok(())
 }
 
 /// Parses and validates a scene JSON written by [`export_json`]; `file` names the source in
@@ -333,12 +337,20 @@ pub fn load_scene_json(text: &str, file: &str) -> Result<Scene> {
             format!("needs one count per polygon ({})", ob.polygons.len()),
         ));
     } else {
-        let expected = ob.explicit_discs.len() + ob.cover_counts.iter().sum::<usize>();
-        if expected != ob.discs.len() {
+        // Checked: counts read from a file may sum past usize (a wrapped sum would pass the
+        // test below and index out of bounds).
+        let expected = ob
+            .cover_counts
+            .iter()
+            .try_fold(ob.explicit_discs.len(), |acc, &n| acc.checked_add(n));
+        if expected != Some(ob.discs.len()) {
             out.push(FieldProblem::new(
                 "obstacles.discs",
                 format!("[{} discs]", ob.discs.len()),
-                format!("expected explicit discs plus cover counts = {expected} discs"),
+                match expected {
+                    Some(e) => format!("expected explicit discs plus cover counts = {e} discs"),
+                    None => "obstacles.cover_counts sum past any possible disc count".to_string(),
+                },
             ));
         } else if explicit_ok && discs_ok {
             for (k, d) in ob.explicit_discs.iter().enumerate() {

@@ -686,12 +686,13 @@ pub fn load_ompl_problem(path: &Path, cover: Option<(f64, f64)>) -> Result<OmplP
             ));
         }
     }
-    let object = Object::from_input(
+    let object = Object::try_from_input(
         vec![],
         Some(robot),
         Some(small_r),
         ReferencePoint::Enclosing,
-    );
+    )
+    .map_err(|e| invalid(path, "cover.r", small_r, &e.to_string()))?;
     if object.discs.is_empty() {
         return Err(invalid(
             path,
@@ -700,7 +701,8 @@ pub fn load_ompl_problem(path: &Path, cover: Option<(f64, f64)>) -> Result<OmplP
             "too large: no disc of this radius fits inside the robot footprint",
         ));
     }
-    let obstacles = Obstacles::new(world, vec![], big_r);
+    let obstacles = Obstacles::try_new(world, vec![], big_r)
+        .map_err(|e| invalid(path, "cover.R", big_r, &e.to_string()))?;
     let warnings = Scene::cover_warnings(&obstacles, big_r);
     let mut bounds = obstacles.bounds();
     bounds.include_point(&P2::new(vmin[0], vmin[1]));

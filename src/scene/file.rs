@@ -315,7 +315,11 @@ impl SceneFile {
             });
         }
         // Geometry is valid: build the ball model and check the covers.
-        let obstacles = Obstacles::new(polygons, explicit, big_r);
+        let obstacles =
+            Obstacles::try_new(polygons, explicit, big_r).map_err(|e| Error::Parse {
+                file: file.to_string(),
+                message: format!("cover.obstacle_radius = {big_r}: {e}"),
+            })?;
         let warnings: Vec<String> = Scene::cover_warnings(&obstacles, big_r)
             .into_iter()
             .map(|w| format!("{file}: {w}"))
@@ -340,7 +344,7 @@ impl SceneFile {
                 }
             }
         }
-        let object = Object::from_input(
+        let object = Object::try_from_input(
             to_discs(&object_discs),
             object_polygon.clone(),
             if object_discs.is_empty() {
@@ -349,7 +353,11 @@ impl SceneFile {
                 None
             },
             self.object.reference,
-        );
+        )
+        .map_err(|e| Error::Parse {
+            file: file.to_string(),
+            message: format!("cover.object_radius = {small_r}: {e}"),
+        })?;
         if object.discs.is_empty() {
             out.push(FieldProblem::new(
                 "cover.object_radius",

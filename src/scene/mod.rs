@@ -39,6 +39,25 @@ pub struct Object {
 }
 
 impl Object {
+    /// [`Object::from_input`], refused before any work when the polygon's cover of radius
+    /// `cover_r` passes [`crate::limits`].
+    pub fn try_from_input(
+        discs: Vec<Disc>,
+        polygon: Option<Polygon>,
+        cover_r: Option<f64>,
+        reference: ReferencePoint,
+    ) -> crate::error::Result<Object> {
+        if let (Some(p), Some(r)) = (&polygon, cover_r) {
+            crate::limits::check(
+                &format!("the object cover with r = {r:?}"),
+                "discs",
+                crate::cover::cover_estimate(p, &CoverParameters::new(r)),
+                crate::limits::BYTES_PER_DISC,
+            )?;
+        }
+        Ok(Self::from_input(discs, polygon, cover_r, reference))
+    }
+
     /// Builds the object from discs and/or a polygon given in input coordinates. Discs are
     /// added from the polygon's inner cover of radius `cover_r` when `cover_r` is given.
     pub fn from_input(
@@ -145,6 +164,49 @@ impl Obstacles {
     /// Builds the ball model: explicit discs first, then each polygon's inner cover of radius `R`.
     pub fn new(polygons: Vec<Polygon>, explicit_discs: Vec<Disc>, cover_radius: f64) -> Self {
         Self::with_cover(
+            polygons,
+            explicit_discs,
+            &CoverParameters::new(cover_radius),
+        )
+    }
+
+    /// [`Obstacles::with_cover`], refused before any work when the cover's estimated size
+    /// passes [`crate::limits`] (`discs`, `memory`).
+    pub fn try_with_cover(
+        polygons: Vec<Polygon>,
+        explicit_discs: Vec<Disc>,
+        cover: &CoverParameters,
+    ) -> crate::error::Result<Self> {
+        let what = format!("the obstacle cover with R = {:?}", cover.radius);
+        let coordinate = polygons
+            .iter()
+            .flat_map(|p| p.vertices().iter())
+            .map(|v| v.x.abs().max(v.y.abs()))
+            .fold(
+                0.0f64,
+                |m, v| if v.is_nan() { f64::INFINITY } else { m.max(v) },
+            );
+        crate::limits::check_coordinate("obstacle polygon", coordinate)?;
+        let mut estimate = explicit_discs.len() as f64;
+        let mut work = 0.0;
+        for p in &polygons {
+            let c = crate::cover::cover_estimate(p, cover);
+            estimate += c;
+            // Every candidate is tested against every edge of its polygon.
+            work += c * p.vertices().len() as f64;
+        }
+        crate::limits::check(&what, "discs", estimate, crate::limits::BYTES_PER_DISC)?;
+        crate::limits::check(&what, "work", work, 0.0)?;
+        Ok(Self::with_cover(polygons, explicit_discs, cover))
+    }
+
+    /// [`Obstacles::new`] with the limit check of [`Obstacles::try_with_cover`].
+    pub fn try_new(
+        polygons: Vec<Polygon>,
+        explicit_discs: Vec<Disc>,
+        cover_radius: f64,
+    ) -> crate::error::Result<Self> {
+        Self::try_with_cover(
             polygons,
             explicit_discs,
             &CoverParameters::new(cover_radius),

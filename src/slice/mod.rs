@@ -406,8 +406,28 @@ impl Method for SliceMethod {
 
 impl SlicePrepared {
     pub fn new(scene: &Scene, given: &BTreeMap<String, String>) -> Result<SlicePrepared> {
+        let settings = SliceMethod::settings(scene, given)?;
+        // Every slice triangulates up to obstacles x object discs collision centres.
+        let centres = settings.partition.len() as f64
+            * scene.obstacles.discs.len() as f64
+            * scene.object.discs.len() as f64;
+        crate::limits::check_count(
+            &format!(
+                "{} slices x {} collision centres",
+                settings.partition.len(),
+                scene.obstacles.discs.len() * scene.object.discs.len()
+            ),
+            "centres",
+            centres,
+            crate::limits::BYTES_PER_CENTRE,
+        )
+        .map_err(|reason| Error::Refused {
+            method: "slice".into(),
+            scene: scene.name.clone(),
+            reason: format!("{reason}; or use fewer slices (a larger eps_frac)"),
+        })?;
         Ok(SlicePrepared {
-            settings: SliceMethod::settings(scene, given)?,
+            settings,
             obstacles: scene.obstacles.discs.clone(),
             object: scene.object.discs.clone(),
         })
