@@ -213,6 +213,7 @@ pub fn check_coordinate(what: &str, magnitude: f64) -> Result<()> {
 /// [`crate::scene::Scene::scale`] stop covering the rounding, and an infinite scale proves
 /// nothing), and the disc counts within `discs`.
 pub fn check_scene(s: &crate::scene::Scene) -> Result<()> {
+    let l = current();
     let b = &s.bounds;
     let mut worst = [b.xmin, b.ymin, b.xmax, b.ymax]
         .iter()
@@ -255,7 +256,7 @@ pub fn check_scene(s: &crate::scene::Scene) -> Result<()> {
             field = "probe";
         }
     }
-    if !s.scale().is_finite() {
+    if worst <= l.coordinate && !s.scale().is_finite() {
         worst = f64::INFINITY;
     }
     check_coordinate(&format!("scene `{}`: {field}", s.name), worst)?;

@@ -389,13 +389,22 @@ fn paper_disc_counts_and_truth() {
 /// Straight escape along some direction after a turn at the centre, certified by sampling.
 fn ring_escape_path(s: &Scene) -> Option<Vec<Pose>> {
     let far = s.bounds.xmax.max(s.bounds.ymax) + poly_radius(s);
+    let start = Pose::new(0.0, 0.0, 0.0);
+    // The turn in place is common to every direction: checked once, densely (every turn to
+    // `alpha` is a prefix of it).
+    let spin = lerp_path(start, Pose::new(0.0, 0.0, TAU), 2000);
+    if !path_is_free(s, &spin) {
+        return None;
+    }
     (0..720).map(|k| k as f64 * TAU / 720.0).find_map(|alpha| {
-        let start = Pose::new(0.0, 0.0, 0.0);
         let turned = Pose::new(0.0, 0.0, alpha);
         let out = Pose::new(far * alpha.cos(), far * alpha.sin(), alpha);
-        let mut path = lerp_path(start, turned, 200);
-        path.extend(lerp_path(turned, out, 4000));
-        path_is_free(s, &path).then_some(path)
+        let leg = lerp_path(turned, out, 4000);
+        path_is_free(s, &leg).then(|| {
+            let mut path = lerp_path(start, turned, 200);
+            path.extend(leg);
+            path
+        })
     })
 }
 

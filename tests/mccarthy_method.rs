@@ -337,14 +337,29 @@ fn default_ring_family_cages_the_inside() {
 
 #[test]
 fn no_soundness_violation_on_any_family() {
+    // The default run: 8000 samples on every family (discfield's disc scenes have their own
+    // McCarthy soundness test in tests/discfield.rs). CAGEBENCH_LONG_MCCARTHY=1 adds 30000
+    // samples and discfield (about 3 minutes on 2 cores).
+    let long = std::env::var_os("CAGEBENCH_LONG_MCCARTHY").is_some();
+    let settings: &[(&str, &str)] = if long {
+        &[("8000", "1"), ("30000", "2")]
+    } else {
+        &[("8000", "1")]
+    };
     for fam in cagebench::families::families() {
+        if fam.name() == "discfield" && !long {
+            continue;
+        }
         let scene = cagebench::families::load_scene(fam.name()).expect("default scene builds");
-        for (n, seed) in [("8000", "1"), ("30000", "2")] {
+        for &(n, seed) in settings {
             let run = solve(
                 &scene,
                 &McCarthyMethod::default(),
                 &given(&[("samples", n), ("seed", seed)]),
-                &SolveOptions::default(),
+                &SolveOptions {
+                    volumes: false,
+                    ..SolveOptions::default()
+                },
             )
             .expect("solves");
             assert_sound(&scene, run.solution.as_ref());

@@ -13,9 +13,17 @@ use std::collections::BTreeMap;
 fn verdicts(scene: &Scene, slices: usize) -> (Vec<CageVerdict>, Vec<PairVerdict>) {
     let m = method("slice").unwrap();
     let given: BTreeMap<String, String> = [("slices".to_string(), slices.to_string())].into();
-    let r = solve(scene, m.as_ref(), &given, &SolveOptions::default())
-        .unwrap()
-        .report;
+    let r = solve(
+        scene,
+        m.as_ref(),
+        &given,
+        &SolveOptions {
+            volumes: false,
+            ..SolveOptions::default()
+        },
+    )
+    .unwrap()
+    .report;
     (
         r.probes.iter().map(|p| p.verdict).collect(),
         r.pairs.iter().map(|p| p.verdict).collect(),

@@ -78,9 +78,17 @@ fn slice_problems(sol: &SliceSolution, s: &Scene, seed: u64) -> Vec<String> {
 /// `solve` with default options and the given method parameters.
 fn run_with(scene: &Scene, name: &str, given: &BTreeMap<String, String>) -> Report {
     let m = method(name).unwrap();
-    solve(scene, m.as_ref(), given, &SolveOptions::default())
-        .unwrap_or_else(|e| panic!("{} {name} {given:?}: {e}", scene.name))
-        .report
+    solve(
+        scene,
+        m.as_ref(),
+        given,
+        &SolveOptions {
+            volumes: false,
+            ..SolveOptions::default()
+        },
+    )
+    .unwrap_or_else(|e| panic!("{} {name} {given:?}: {e}", scene.name))
+    .report
 }
 
 fn assert_no_problems(what: &str, problems: &[String]) {
@@ -345,6 +353,14 @@ fn blocked_slot_is_proved_where_the_margin_allows() {
 
 /// Every method's location of `pose` on `scene`, for the slice method with every prune rule.
 fn locations(scene: &Scene, pose: &Pose) -> Vec<(String, Location)> {
+    locations_of(scene, std::slice::from_ref(pose))
+        .into_iter()
+        .map(|(who, mut locs)| (who, locs.remove(0)))
+        .collect()
+}
+
+/// Every method and prune rule built once on `scene`, each pose located in every build.
+fn locations_of(scene: &Scene, poses: &[Pose]) -> Vec<(String, Vec<Location>)> {
     let mut out = Vec::new();
     let runs: Vec<(&str, BTreeMap<String, String>)> = vec![
         ("slice", params(&[("prune", "boundary")])),
@@ -362,7 +378,10 @@ fn locations(scene: &Scene, pose: &Pose) -> Vec<(String, Location)> {
             continue;
         };
         let sol = prepared.build(1).unwrap();
-        out.push((format!("{name} {given:?}"), sol.locate(pose)));
+        out.push((
+            format!("{name} {given:?}"),
+            poses.iter().map(|p| sol.locate(p)).collect(),
+        ));
     }
     assert!(out.len() >= 5, "{}: only {} runs", scene.name, out.len());
     out
@@ -433,12 +452,19 @@ fn a_slightly_colliding_pose_collides_for_every_method() {
         Disc::new(0.0, 0.0, 0.5),
         Disc::new(1.0, 0.0, 0.5),
     ];
-    for pen in [0.013, 1e-4, 1e-7] {
-        let pose = Pose::new(3.0 - 1.5 + pen - 1.0, 0.0, 0.0);
-        let scene = disc_scene("field", obstacles.clone(), bar.clone(), &[pose]);
-        let sd = BallModel::new(&scene).signed_distance(&pose);
+    let pens = [0.013, 1e-4, 1e-7];
+    let poses: Vec<Pose> = pens
+        .iter()
+        .map(|pen| Pose::new(3.0 - 1.5 + pen - 1.0, 0.0, 0.0))
+        .collect();
+    // One build per method for all three poses (the probes do not change the build).
+    let scene = disc_scene("field", obstacles, bar, &poses);
+    for (pen, pose) in pens.iter().zip(&poses) {
+        let sd = BallModel::new(&scene).signed_distance(pose);
         assert!((sd + pen).abs() < 1e-9, "{sd}");
-        for (who, loc) in locations(&scene, &pose) {
+    }
+    for (who, locs) in locations_of(&scene, &poses) {
+        for (pen, loc) in pens.iter().zip(locs) {
             assert_eq!(loc, Location::Collision, "penetration {pen}: {who}");
         }
     }

@@ -93,7 +93,10 @@ fn violations(scene: &Scene) -> Vec<String> {
             scene,
             m.as_ref(),
             &BTreeMap::new(),
-            &SolveOptions::default(),
+            &SolveOptions {
+                volumes: false,
+                ..SolveOptions::default()
+            },
         ) {
             Ok(r) => r,
             // A method may refuse a scene (e.g. eps too large for its discs): no claim made.

@@ -189,7 +189,10 @@ pub fn build_family(spec: &str) -> Result<Scene> {
 /// a scene file (`.toml`), else a family spec.
 pub fn load_scene(spec: &str) -> Result<Scene> {
     let scene = load_scene_unchecked(spec)?;
-    crate::limits::check_scene(&scene)?;
+    crate::limits::check_scene(&scene).map_err(|e| match e {
+        Error::Limit(m) if spec != scene.name => Error::Limit(format!("{spec}: {m}")),
+        e => e,
+    })?;
     Ok(scene)
 }
 

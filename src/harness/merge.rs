@@ -2,7 +2,8 @@
 //!
 //! The shards' `meta.json` must agree on everything that shapes the results (cagebench
 //! version, git commit, suite name and hash, repeats, truth, case count, shard count); no two
-//! shards may hold the same case. Rows are written in suite order (case index, repeat), so a
+//! folders may hold the same case, and a named shard `K/N` may be given once (unsharded folders,
+//! one `--case` subset each, any number of times). Rows are written in suite order (case index, repeat), so a
 //! merge of all shards equals an unsharded sequential run, times aside.
 
 use super::rows::{self, Meta, Results};
@@ -52,9 +53,11 @@ fn agree(metas: &[(PathBuf, Meta)]) -> Result<()> {
             }
         }
     }
+    // Named shards may appear once; unsharded folders (a `--case` subset each, as in the
+    // one-case-per-job recipe) may be many: the case check in `merge` keeps them disjoint.
     let mut shards = BTreeSet::new();
     for (dir, m) in metas {
-        if !shards.insert(m.shard.clone()) {
+        if !m.shard.is_empty() && !shards.insert(m.shard.clone()) {
             return Err(Error::Other(format!(
                 "merge: shard `{}` given twice (again in {})",
                 m.shard,
@@ -135,7 +138,7 @@ pub fn merge(inputs: &[PathBuf], out: &Path, force: bool) -> Result<MergeSummary
     let shards: BTreeSet<String> = metas.iter().map(|(_, m)| m.shard.clone()).collect();
     let complete = match count {
         Some(n) => (1..=n).all(|k| shards.contains(&format!("{k}/{n}"))),
-        None => true,
+        None => owner.len() == metas[0].1.cases_total,
     };
     let mut meta = metas[0].1.clone();
     meta.shard = String::new();
