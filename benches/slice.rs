@@ -67,6 +67,8 @@ fn fallback_scene() -> Scene {
         probes: vec![],
         truth: DesignedTruth::default(),
         warnings: vec![],
+        known_paths: vec![],
+        queries: vec![],
     }
 }
 

@@ -124,6 +124,10 @@ enum Command {
         /// Seed of the witness searches behind --truth.
         #[arg(long, default_value_t = 1)]
         truth_seed: u64,
+        /// Only these probe pairs for the truth table and the score (`a-b,c-d`; default: the
+        /// scene's `queries`, else every pair).
+        #[arg(long, value_name = "A-B,...")]
+        pairs: Option<String>,
         #[arg(long)]
         json: bool,
     },
@@ -361,9 +365,13 @@ fn run(cli: Cli, out: &mut String) -> Result<i32> {
             no_volumes,
             truth,
             truth_seed,
+            pairs,
             json,
         } => {
-            let s = load_scene(&scene)?;
+            let mut s = load_scene(&scene)?;
+            if let Some(p) = &pairs {
+                s.queries = cagebench::interop::parse_pairs(p, &s)?;
+            }
             let m = method(&margs.method)?;
             let opts = SolveOptions {
                 threads: margs.threads,
@@ -580,11 +588,9 @@ fn run(cli: Cli, out: &mut String) -> Result<i32> {
 fn ompl_solution_report(
     spec: &str,
 ) -> Result<Option<cagebench::interop::ompl_problem::SolutionReport>> {
-    if !spec.ends_with(".cfg") {
-        return Ok(None);
-    }
-    let problem = cagebench::interop::ompl_problem::load_ompl_problem(Path::new(spec), None)?;
-    Ok(cagebench::interop::ompl_problem::check_solution(&problem))
+    Ok(cagebench::interop::ompl_problem::solution_report_for_spec(
+        spec,
+    )?)
 }
 
 fn component_of(l: cagebench::method::Location) -> Option<usize> {

@@ -89,6 +89,8 @@ fn ring_scene(removed: usize) -> Scene {
             connected: vec![],
         },
         warnings: vec![],
+        known_paths: vec![],
+        queries: vec![],
     }
 }
 

@@ -186,14 +186,12 @@ pub fn build_family(spec: &str) -> Result<Scene> {
 }
 
 /// Resolves a `SCENE` argument: an OMPL.app problem (`.cfg`), an exported instance (`.json`),
-/// a scene file (`.toml`), else a family spec.
+/// an OMPL circle scene (`.txt`), each optionally with cover radii (`file.cfg:R=..,r=..`, see
+/// [`crate::interop`]), a scene file (`.toml`), else a family spec.
 pub fn load_scene(spec: &str) -> Result<Scene> {
     let path = std::path::Path::new(spec);
-    if spec.ends_with(".cfg") {
-        return crate::interop::ompl_problem::load_ompl_scene(path, None);
-    }
-    if spec.ends_with(".json") {
-        return crate::interop::export::load_scene_json_file(path);
+    if let Some(scene) = crate::interop::load_file_scene(spec) {
+        return scene;
     }
     let looks_like_file = spec.ends_with(".toml") || path.is_file();
     if looks_like_file {

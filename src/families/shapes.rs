@@ -206,6 +206,8 @@ pub(crate) fn assemble(
             connected: parts.connected,
         },
         warnings,
+        known_paths: vec![],
+        queries: vec![],
     };
     check_probes_free(&scene, probe_margin)?;
     Ok(scene)
@@ -239,6 +241,8 @@ pub(crate) fn discs_scene(
         probes,
         truth,
         warnings: Vec::new(),
+        known_paths: vec![],
+        queries: vec![],
     }
 }
 

@@ -21,11 +21,12 @@
 //! `obstacles.discs` is the ball model: the explicit discs first, then each polygon's cover discs
 //! in polygon order (`cover_counts[i]` of them for polygon `i`).
 
+use super::CoverRadii;
 use crate::error::{Error, FieldProblem, Result};
 use crate::geometry::{Bounds, Disc, Polygon, Pose, P2};
 use crate::scene::{
-    CoverSettings, DesignedTruth, Object, Obstacles, Probe, ReferencePoint, Region, Scene,
-    SceneSource,
+    CoverSettings, DesignedTruth, KnownPath, Object, Obstacles, Probe, ReferencePoint, Region,
+    Scene, SceneSource,
 };
 use serde::{Deserialize, Serialize};
 
@@ -53,6 +54,12 @@ struct SceneJson {
     source: Option<serde_json::Value>,
     #[serde(default)]
     warnings: Vec<String>,
+    /// Paths that came with the scene (checked by the truth table, never trusted).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    known_paths: Vec<KnownPath>,
+    /// The probe pairs asked about (empty: every pair).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    queries: Vec<[String; 2]>,
 }
 
 #[derive(Serialize, Deserialize)]
@@ -146,6 +153,8 @@ pub fn export_json(scene: &Scene) -> Result<String> {
         },
         source: serde_json::to_value(&scene.source).ok(),
         warnings: scene.warnings.clone(),
+        known_paths: scene.known_paths.clone(),
+        queries: scene.queries.clone(),
     };
     serde_json::to_string_pretty(&doc)
         .map(|s| s + "\n")
@@ -423,6 +432,23 @@ pub fn load_scene_json(text: &str, file: &str) -> Result<Scene> {
         &truth,
         bounds_ok.then_some(doc.bounds),
     );
+    crate::scene::check_queries(&mut out, "queries", &probes, &doc.queries);
+    for (i, k) in doc.known_paths.iter().enumerate() {
+        for (f, name) in [("from", &k.from), ("to", &k.to)] {
+            if !probes.iter().any(|p| &p.name == name) {
+                out.push(FieldProblem::new(
+                    format!("known_paths[{i}].{f}"),
+                    name,
+                    "no probe has this name",
+                ));
+            }
+        }
+        for (j, p) in k.poses.iter().enumerate() {
+            for (c, v) in [("x", p.x), ("y", p.y), ("theta", p.theta)] {
+                check_finite(&mut out, &format!("known_paths[{i}].poses[{j}].{c}"), v);
+            }
+        }
+    }
     if !out.is_empty() {
         return Err(Error::Invalid {
             file: file.to_string(),
@@ -437,6 +463,8 @@ pub fn load_scene_json(text: &str, file: &str) -> Result<Scene> {
         probes,
         truth,
         warnings,
+        known_paths,
+        queries,
         ..
     } = doc;
     Ok(Scene {
@@ -471,7 +499,77 @@ pub fn load_scene_json(text: &str, file: &str) -> Result<Scene> {
             connected: truth.connected,
         },
         warnings,
+        known_paths,
+        queries,
     })
+}
+
+/// The scene re-covered with other radii (the `SCENE` spec `scene.json:R=..,r=..`): the
+/// obstacle polygons get new inner covers of radius `R` (explicit discs are kept), and the
+/// object polygon a new cover of radius `r`. A new object cover moves the reference point G,
+/// so every probe and known path is moved with it (the object is placed the same). `file`
+/// names the source in errors.
+pub fn recover(scene: &Scene, cover: CoverRadii, file: &str) -> Result<Scene> {
+    let bad = |field: &str, value: String, msg: &str| Error::Invalid {
+        file: file.to_string(),
+        problems: vec![FieldProblem::new(field, value, msg)],
+    };
+    let mut s = scene.clone();
+    if let Some(big_r) = cover.obstacle {
+        if s.obstacles.polygons.is_empty() {
+            return Err(bad(
+                "cover.obstacle_radius",
+                big_r.to_string(),
+                "the scene has no obstacle polygons to re-cover (its obstacles are discs)",
+            ));
+        }
+        s.obstacles = Obstacles::new(
+            s.obstacles.polygons.clone(),
+            s.obstacles.explicit_discs.clone(),
+            big_r,
+        );
+        s.cover.obstacle_radius = big_r;
+        s.warnings = Scene::cover_warnings(&s.obstacles, big_r);
+    }
+    if let Some(r) = cover.object {
+        let Some(poly) = s.object.polygon.clone() else {
+            return Err(bad(
+                "cover.object_radius",
+                r.to_string(),
+                "the object has no polygon to re-cover (its discs are the object)",
+            ));
+        };
+        let o = Object::from_input(vec![], Some(poly), Some(r), s.object.reference);
+        if o.discs.is_empty() {
+            return Err(bad(
+                "cover.object_radius",
+                r.to_string(),
+                "too large: no disc of this radius fits inside the object polygon",
+            ));
+        }
+        // G moved to `g` of the old object frame: the new pose of G for an old pose p is
+        // p's position plus Rot(theta) g.
+        let g = o.origin_in_input;
+        let moved = |p: &Pose| {
+            let q = p.apply(&P2::new(g[0], g[1]));
+            Pose::new(q.x, q.y, p.theta)
+        };
+        for p in &mut s.probes {
+            p.pose = moved(&p.pose);
+        }
+        for k in &mut s.known_paths {
+            k.poses = k.poses.iter().map(moved).collect();
+        }
+        s.object = Object {
+            origin_in_input: [
+                scene.object.origin_in_input[0] + g[0],
+                scene.object.origin_in_input[1] + g[1],
+            ],
+            ..o
+        };
+        s.cover.object_radius = r;
+    }
+    Ok(s)
 }
 
 /// Reads and loads a scene JSON file (see [`load_scene_json`]).

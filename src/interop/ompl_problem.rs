@@ -11,29 +11,51 @@
 //! - **Transforms.** Each `instance_geometry` of the visual scene (the one named by
 //!   `scene/instance_visual_scene`, else the first) is placed by the product of its nodes'
 //!   `matrix` (row-major 4x4), `translate`, `rotate` (axis, degrees) and `scale` elements, in
-//!   document order. A file without a visual scene places every geometry at the identity.
-//! - **Footprint.** Triangles are grouped into connected components (shared positions); each
-//!   projected triangle of zero area (up to `1e-12 x diag^2`) is dropped, which is exact for
-//!   closed extruded meshes (their side faces project onto the caps' outlines). A component
-//!   whose projection is convex becomes one polygon, its convex hull: this is accepted only when
-//!   pairwise interior-disjoint projected triangles (chosen greedily, largest first) fill the
-//!   hull's area up to a relative `1e-9`, so the hull lies in the real footprint up to slivers
-//!   of that relative size. Any other component is kept as its projected triangles, each an
-//!   obstacle polygon of its own: their union is the footprint exactly, but the inner disc
-//!   cover of a thin triangle may be empty (a scene warning says so), which weakens but never
-//!   unsounds the ball model. The robot's footprint must come out as one convex polygon.
-//! - **Poses.** OMPL poses place the robot mesh's origin; cagebench poses place the object's
-//!   reference point G, which sits at `origin_in_input` in mesh coordinates. An OMPL pose
-//!   `(x, y, theta)` becomes `(x, y) + Rot(theta) origin_in_input` with the same `theta`.
+//!   document order; an `<instance_node url="#id">` places the node `id` of
+//!   `<library_nodes>` (with its own transforms and children) as a child, as Assimp's COLLADA
+//!   loader resolves node instances. Nesting is followed to [`MAX_NODE_DEPTH`] levels and a
+//!   file places at most [`MAX_INSTANCES`] geometry instances and [`MAX_TRIANGLES`]
+//!   triangles; deeper or larger files are refused with an error naming the node. A file
+//!   without a visual scene places every geometry at the identity.
+//! - **Units.** `<asset><unit meter="s">` scales every coordinate by `s`: Assimp's COLLADA
+//!   loader turns the unit into a scaling of the root node (unless the importer is told
+//!   `AI_CONFIG_IMPORT_COLLADA_IGNORE_UNIT_SIZE`, which OMPL.app does not set).
+//! - **Footprint.** Triangles are projected `(x, y, z) -> (x, y)`; projected triangles of zero
+//!   area (up to `1e-12 x diag^2`) are dropped (the side faces of extruded meshes). The rest
+//!   are merged into the outlines of their union ([`crate::interop::outline`]), so a wall built
+//!   of many thin triangles is one polygon and is covered as one; holes of the union are split
+//!   into overlapping hole-free pieces (overlap `R`) whose union is the same set. The robot's
+//!   footprint must come out as one simple polygon without holes (non-convex is fine).
+//! - **Poses: OMPL.app's robot reference point.** OMPL.app does not place the robot mesh's
+//!   origin: `RigidBodyGeometry::computeGeometrySpecification` (omplapp
+//!   `src/omplapp/geometry/RigidBodyGeometry.cpp`) records as `robotShift` the robot's centre
+//!   from `getRobotCenter`, which is `scene::sceneCenter` (`geometry/detail/assimpUtil.cpp`):
+//!   the mean of all vertices of the robot's meshes, placed by their node transforms; for
+//!   `Motion_2D` its z is set to 0. The FCL checker (`geometry/detail/FCLMethodWrapper.h`,
+//!   `getFCLModelFromScene`) subtracts that centre from every robot vertex before a state's
+//!   transform is applied. So an OMPL pose `(x, y, theta)` puts the centre `c` at `(x, y)`
+//!   and rotates about it. cagebench's G sits at `origin_in_input` in mesh coordinates, so the
+//!   pose of G is `(x, y) + Rot(theta) (origin_in_input - c)` with the same `theta`; start,
+//!   goal and every pose of the `.path` are mapped by this one rule. cagebench's centre is the
+//!   mean of the distinct placed positions of each geometry instance (Assimp's
+//!   `aiProcess_JoinIdenticalVertices` merges identical vertices; a vertex repeated only with
+//!   other normals or texture coordinates counts once here and may count more than once in
+//!   Assimp, which then gives another centre for meshes that are not symmetric about it).
 //! - **Cover radii.** Defaults: `r = R = w / 4` with `w` the smaller side of the robot
-//!   footprint's bounding box (gaps that matter are of the robot's size).
+//!   footprint's bounding box (gaps that matter are of the robot's size), halved until the
+//!   robot footprint holds a disc of that radius (thin non-convex robots); either can be set
+//!   ([`CoverRadii`], the `SCENE` spec `problem.cfg:R=..,r=..`).
 //! - **Bounds.** The scene bounds are the `.cfg` volume joined with the obstacles' bounds. The
 //!   volume is not a wall: cagebench's free space is unbounded.
 
+use super::outline::{triangle_outlines, Outlines};
+use super::CoverRadii;
+use crate::cover::{inner_cover, CoverParameters};
 use crate::error::{Error, FieldProblem, Result};
 use crate::geometry::{orient, Bounds, Polygon, Pose, P2};
 use crate::scene::{
-    CoverSettings, DesignedTruth, Object, Obstacles, Probe, ReferencePoint, Scene, SceneSource,
+    CoverSettings, DesignedTruth, KnownPath, Object, Obstacles, Probe, ReferencePoint, Scene,
+    SceneSource,
 };
 use crate::truth::{check_witness, ClearanceModel, Geometry, PathCheck, Target};
 use nalgebra::{Matrix4, Rotation3, Unit, Vector3};
@@ -50,6 +72,9 @@ pub struct OmplProblem {
     pub solution_file: Option<PathBuf>,
     /// Its poses, converted to poses of G.
     pub solution: Option<Vec<Pose>>,
+    /// OMPL.app's reference point of the robot (its vertex centroid, z dropped) in mesh
+    /// coordinates: the point an OMPL pose places.
+    pub reference: [f64; 2],
 }
 
 /// What the shipped solution path shows.
@@ -151,6 +176,8 @@ fn cfg_num(path: &Path, keys: &BTreeMap<String, String>, key: &str) -> Result<f6
 struct Mesh {
     positions: Vec<[f64; 3]>,
     triangles: Vec<[usize; 3]>,
+    /// The vertex centroid (module doc, "Poses").
+    centre: [f64; 3],
 }
 
 fn numbers(file: &Path, what: &str, text: &str) -> Result<Vec<f64>> {
@@ -227,11 +254,18 @@ fn geometry_triangles(file: &Path, geom: roxmltree::Node) -> Result<Vec<[[f64; 3
     {
         let what = format!("geometry `{gid}` <{}>", prim.tag_name().name());
         let inputs: Vec<_> = children(prim, "input").collect();
-        let stride = inputs
+        let max_offset = inputs
             .iter()
             .filter_map(|i| i.attribute("offset").and_then(|o| o.parse::<usize>().ok()))
             .max()
-            .map_or(1, |m| m + 1);
+            .unwrap_or(0);
+        if max_offset > 64 {
+            return Err(parse_err(
+                file,
+                format!("{what} <input offset>: {max_offset} is too large (at most 64)"),
+            ));
+        }
+        let stride = max_offset + 1;
         let vin = inputs
             .iter()
             .find(|i| i.attribute("semantic") == Some("VERTEX"))
@@ -287,12 +321,12 @@ fn geometry_triangles(file: &Path, geom: roxmltree::Node) -> Result<Vec<[[f64; 3
             let mut t = [[0.0; 3]; 3];
             for (k, corner) in t.iter_mut().enumerate() {
                 let idx = tri[k * stride + offset];
-                let base = idx * pstride;
-                if base + 3 > pos.len() {
+                let base = idx.saturating_mul(*pstride);
+                if base.checked_add(3).is_none_or(|end| end > pos.len()) {
                     return Err(parse_err(
                         file,
                         format!(
-                            "{what}: vertex index {idx} out of range ({} positions)",
+                            "{what} <p>: vertex index {idx} out of range ({} positions)",
                             pos.len() / pstride
                         ),
                     ));
@@ -349,27 +383,166 @@ fn node_transform(file: &Path, node: roxmltree::Node) -> Result<Matrix4<f64>> {
     Ok(m)
 }
 
+/// Deepest nesting of `<node>` elements (an `<instance_node>` counts as one level more) that
+/// is followed; deeper files are refused rather than risking the stack.
+pub const MAX_NODE_DEPTH: usize = 256;
+/// Most geometry instances one file may place (bounds the fan-out of `<instance_node>`).
+pub const MAX_INSTANCES: usize = 100_000;
+/// Most triangles one file may place.
+pub const MAX_TRIANGLES: usize = 5_000_000;
+
+/// What the node walk needs: the file (for errors) and the library nodes by id.
+struct Walk<'a, 'i> {
+    file: &'a Path,
+    library: HashMap<&'a str, roxmltree::Node<'a, 'i>>,
+}
+
 fn walk_nodes(
-    file: &Path,
+    w: &Walk,
     node: roxmltree::Node,
     parent: &Matrix4<f64>,
+    depth: usize,
     out: &mut Vec<(String, Matrix4<f64>)>,
 ) -> Result<()> {
-    let m = parent * node_transform(file, node)?;
+    let id = node.attribute("id").unwrap_or("?");
+    if depth >= MAX_NODE_DEPTH {
+        return Err(parse_err(
+            w.file,
+            format!(
+                "node `{id}`: <node> / <instance_node> nesting deeper than {MAX_NODE_DEPTH} levels"
+            ),
+        ));
+    }
+    let m = parent * node_transform(w.file, node)?;
     for c in node.children().filter(|c| c.is_element()) {
         if c.has_tag_name("instance_geometry") {
+            if out.len() >= MAX_INSTANCES {
+                return Err(parse_err(
+                    w.file,
+                    format!("node `{id}`: more than {MAX_INSTANCES} geometry instances"),
+                ));
+            }
             let url = c.attribute("url").unwrap_or("").trim_start_matches('#');
             out.push((url.to_string(), m));
         } else if c.has_tag_name("node") {
-            walk_nodes(file, c, &m, out)?;
+            walk_nodes(w, c, &m, depth + 1, out)?;
+        } else if c.has_tag_name("instance_node") {
+            let url = c.attribute("url").unwrap_or("");
+            let target = url
+                .strip_prefix('#')
+                .and_then(|u| w.library.get(u))
+                .ok_or_else(|| {
+                    parse_err(
+                        w.file,
+                        format!(
+                            "node `{id}` <instance_node url=\"{url}\">: no such node in <library_nodes>"
+                        ),
+                    )
+                })?;
+            walk_nodes(w, *target, &m, depth + 1, out)?;
         }
     }
     Ok(())
 }
 
+/// The `<asset><unit meter>` scale (Assimp applies it to the root node).
+fn unit_scale(file: &Path, root: roxmltree::Node) -> Result<f64> {
+    let Some(unit) = child(root, "asset").and_then(|a| child(a, "unit")) else {
+        return Ok(1.0);
+    };
+    let Some(m) = unit.attribute("meter") else {
+        return Ok(1.0);
+    };
+    match m.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        _ => Err(invalid(
+            file,
+            "asset/unit@meter",
+            format!("`{m}`"),
+            "expected a positive finite number",
+        )),
+    }
+}
+
+/// Deepest XML element nesting a `.dae` may have: the XML parser recurses per level, so a
+/// deeper file is refused before it is parsed.
+pub const MAX_XML_DEPTH: usize = 1024;
+
+/// The line at which the element nesting of `text` first exceeds `limit`, if it does. A
+/// lexical scan: comments, CDATA sections, processing instructions, declarations and quoted
+/// attribute values are skipped; `<a>` opens, `</a>` closes, `<a/>` does neither.
+fn xml_too_deep(text: &str, limit: usize) -> Option<usize> {
+    let b = text.as_bytes();
+    let (mut i, mut depth, mut line) = (0usize, 0usize, 1usize);
+    let skip_to = |from: usize, pat: &[u8]| -> usize {
+        b[from..]
+            .windows(pat.len())
+            .position(|w| w == pat)
+            .map_or(b.len(), |k| from + k + pat.len())
+    };
+    while i < b.len() {
+        if b[i] == b'\n' {
+            line += 1;
+        }
+        if b[i] != b'<' {
+            i += 1;
+            continue;
+        }
+        let rest = &b[i..];
+        let end = if rest.starts_with(b"<!--") {
+            skip_to(i + 4, b"-->")
+        } else if rest.starts_with(b"<![CDATA[") {
+            skip_to(i + 9, b"]]>")
+        } else if rest.starts_with(b"<?") {
+            skip_to(i + 2, b"?>")
+        } else if rest.starts_with(b"<!") || rest.starts_with(b"</") {
+            if rest.starts_with(b"</") {
+                depth = depth.saturating_sub(1);
+            }
+            skip_to(i + 2, b">")
+        } else {
+            // a start tag: find its end outside quotes
+            let mut j = i + 1;
+            let mut quote = 0u8;
+            while j < b.len() {
+                let c = b[j];
+                if quote != 0 {
+                    if c == quote {
+                        quote = 0;
+                    }
+                } else if c == b'"' || c == b'\'' {
+                    quote = c;
+                } else if c == b'>' {
+                    break;
+                }
+                j += 1;
+            }
+            if j < b.len() && b[j - 1] != b'/' {
+                depth += 1;
+                if depth > limit {
+                    return Some(line);
+                }
+            }
+            j + 1
+        };
+        line += b[i + 1..end.min(b.len())]
+            .iter()
+            .filter(|&&c| c == b'\n')
+            .count();
+        i = end;
+    }
+    None
+}
+
 /// Reads a COLLADA file into a triangle mesh in the Y-up frame (module doc).
 fn load_dae(file: &Path) -> Result<Mesh> {
     let text = read(file)?;
+    if let Some(line) = xml_too_deep(&text, MAX_XML_DEPTH) {
+        return Err(parse_err(
+            file,
+            format!("line {line}: XML elements nested deeper than {MAX_XML_DEPTH} levels"),
+        ));
+    }
     let doc =
         roxmltree::Document::parse(&text).map_err(|e| parse_err(file, format!("not XML: {e}")))?;
     let root = doc.root_element();
@@ -402,6 +575,7 @@ fn load_dae(file: &Path) -> Result<Mesh> {
             ))
         }
     };
+    let root_matrix = up_matrix * Matrix4::new_scaling(unit_scale(file, root)?);
     let mut geoms: HashMap<String, Vec<[[f64; 3]; 3]>> = HashMap::new();
     let mut order = vec![];
     for lib in children(root, "library_geometries") {
@@ -411,6 +585,15 @@ fn load_dae(file: &Path) -> Result<Mesh> {
             order.push(id);
         }
     }
+    let mut library = HashMap::new();
+    for lib in children(root, "library_nodes") {
+        for n in children(lib, "node") {
+            if let Some(id) = n.attribute("id") {
+                library.insert(id, n);
+            }
+        }
+    }
+    let walk = Walk { file, library };
     let wanted = child(root, "scene")
         .and_then(|s| child(s, "instance_visual_scene"))
         .and_then(|i| i.attribute("url"))
@@ -429,7 +612,7 @@ fn load_dae(file: &Path) -> Result<Mesh> {
     match vs {
         Some(vs) => {
             for n in children(*vs, "node") {
-                walk_nodes(file, n, &Matrix4::identity(), &mut instances)?;
+                walk_nodes(&walk, n, &Matrix4::identity(), 0, &mut instances)?;
             }
         }
         None => instances.extend(order.iter().map(|id| (id.clone(), Matrix4::identity()))),
@@ -437,8 +620,10 @@ fn load_dae(file: &Path) -> Result<Mesh> {
     let mut mesh = Mesh {
         positions: vec![],
         triangles: vec![],
+        centre: [0.0; 3],
     };
     let mut index: HashMap<[u64; 3], usize> = HashMap::new();
+    let (mut centre_sum, mut centre_count) = ([0.0f64; 3], 0usize);
     for (id, m) in &instances {
         let tris = geoms.get(id).ok_or_else(|| {
             parse_err(
@@ -446,12 +631,32 @@ fn load_dae(file: &Path) -> Result<Mesh> {
                 format!("instance_geometry url `#{id}`: no such geometry"),
             )
         })?;
-        let m = up_matrix * m;
+        if mesh.triangles.len() + tris.len() > MAX_TRIANGLES {
+            return Err(parse_err(
+                file,
+                format!("the visual scene places more than {MAX_TRIANGLES} triangles"),
+            ));
+        }
+        let m = root_matrix * m;
+        // The distinct positions of this instance, for the vertex centroid (module doc).
+        let mut seen: std::collections::HashSet<[u64; 3]> = std::collections::HashSet::new();
         for t in tris {
             let mut tri = [0usize; 3];
             for (k, p) in t.iter().enumerate() {
                 let q = m.transform_point(&nalgebra::Point3::new(p[0], p[1], p[2]));
+                if !(q.x.is_finite() && q.y.is_finite() && q.z.is_finite()) {
+                    return Err(parse_err(
+                        file,
+                        format!("instance of geometry `{id}`: a placed vertex is not finite"),
+                    ));
+                }
                 let key = [q.x.to_bits(), q.y.to_bits(), q.z.to_bits()];
+                if seen.insert(key) {
+                    centre_sum[0] += q.x;
+                    centre_sum[1] += q.y;
+                    centre_sum[2] += q.z;
+                    centre_count += 1;
+                }
                 let n = mesh.positions.len();
                 tri[k] = *index.entry(key).or_insert_with(|| {
                     mesh.positions.push([q.x, q.y, q.z]);
@@ -467,121 +672,30 @@ fn load_dae(file: &Path) -> Result<Mesh> {
             "no triangles (no <triangles> or <polylist> placed by the visual scene)",
         ));
     }
+    let k = centre_count.max(1) as f64;
+    mesh.centre = centre_sum.map(|v| v / k);
     Ok(mesh)
-}
-
-/// Convex hull (counter-clockwise, collinear points dropped), Andrew's monotone chain.
-fn convex_hull(points: &[P2]) -> Vec<P2> {
-    let mut p: Vec<P2> = points.to_vec();
-    p.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
-    p.dedup();
-    if p.len() < 3 {
-        return p;
-    }
-    let mut hull: Vec<P2> = Vec::with_capacity(2 * p.len());
-    for pass in 0..2 {
-        let start = hull.len();
-        let iter: Box<dyn Iterator<Item = &P2>> = if pass == 0 {
-            Box::new(p.iter())
-        } else {
-            Box::new(p.iter().rev())
-        };
-        for q in iter {
-            while hull.len() >= start + 2
-                && orient(&hull[hull.len() - 2], &hull[hull.len() - 1], q) <= 0.0
-            {
-                hull.pop();
-            }
-            hull.push(*q);
-        }
-        hull.pop();
-    }
-    hull
 }
 
 fn tri_area(t: &[P2; 3]) -> f64 {
     0.5 * orient(&t[0], &t[1], &t[2]).abs()
 }
 
-/// Whether two triangles have interiors disjoint (up to an overlap of width `eps`): some edge
-/// line of one has the other triangle on its outer side.
-fn interiors_disjoint(a: &[P2; 3], b: &[P2; 3], eps: f64) -> bool {
-    let separated = |s: &[P2; 3], o: &[P2; 3]| {
-        let sign = orient(&s[0], &s[1], &s[2]).signum();
-        (0..3).any(|i| {
-            let (p, q) = (s[i], s[(i + 1) % 3]);
-            let len = (q - p).norm();
-            len > 0.0 && o.iter().all(|v| sign * orient(&p, &q, v) / len <= eps)
-        })
-    };
-    separated(a, b) || separated(b, a)
-}
-
-/// Footprint polygons of projected triangles of one component (module doc): the hull when the
-/// triangles provably fill it, else the triangles themselves.
-fn component_footprint(tris: &[[P2; 3]], eps: f64) -> Vec<Polygon> {
-    let pts: Vec<P2> = tris.iter().flatten().copied().collect();
-    let hull = convex_hull(&pts);
-    if hull.len() >= 3 {
-        let hull_area = Polygon::new(hull.clone()).area();
-        let mut sorted: Vec<&[P2; 3]> = tris.iter().collect();
-        sorted.sort_by(|a, b| tri_area(b).total_cmp(&tri_area(a)));
-        let mut picked: Vec<&[P2; 3]> = vec![];
-        let mut filled = 0.0;
-        for t in sorted {
-            if picked.iter().all(|p| interiors_disjoint(p, t, eps)) {
-                filled += tri_area(t);
-                picked.push(t);
-            }
-        }
-        if filled >= hull_area * (1.0 - 1e-9) {
-            return vec![Polygon::new(hull)];
-        }
-    }
-    let mut seen = std::collections::HashSet::new();
-    let mut out = vec![];
-    for t in tris {
-        let mut key: Vec<[u64; 2]> = t.iter().map(|p| [p.x.to_bits(), p.y.to_bits()]).collect();
-        key.sort();
-        if seen.insert(key) {
-            out.push(Polygon::new(t.to_vec()));
-        }
-    }
-    out
-}
-
-/// The footprint of a mesh in the plane of motion, one entry per connected component.
-fn footprint(file: &Path, mesh: &Mesh) -> Result<Vec<Polygon>> {
+/// The footprint of a mesh in the plane of motion: the union of its projected triangles as
+/// hole-free simple polygons ([`crate::interop::outline`]), holes split with overlap `overlap`.
+fn footprint(file: &Path, mesh: &Mesh, overlap: f64) -> Result<Outlines> {
     let mut b = Bounds::empty();
     for p in &mesh.positions {
         b.include_point(&P2::new(p[0], p[1]));
     }
     let diag = b.diagonal();
-    let eps = 1e-9 * diag;
-    let n = mesh.positions.len();
-    let mut parent: Vec<usize> = (0..n).collect();
-    fn find(p: &mut [usize], mut x: usize) -> usize {
-        while p[x] != x {
-            p[x] = p[p[x]];
-            x = p[x];
-        }
-        x
-    }
-    for t in &mesh.triangles {
-        for k in 1..3 {
-            let (a, c) = (find(&mut parent, t[0]), find(&mut parent, t[k]));
-            parent[a] = c;
-        }
-    }
-    let mut groups: BTreeMap<usize, Vec<[P2; 3]>> = BTreeMap::new();
-    for t in &mesh.triangles {
-        let pr = t.map(|i| P2::new(mesh.positions[i][0], mesh.positions[i][1]));
-        if tri_area(&pr) <= 1e-12 * diag * diag {
-            continue;
-        }
-        groups.entry(find(&mut parent, t[0])).or_default().push(pr);
-    }
-    if groups.is_empty() {
+    let tris: Vec<[P2; 3]> = mesh
+        .triangles
+        .iter()
+        .map(|t| t.map(|i| P2::new(mesh.positions[i][0], mesh.positions[i][1])))
+        .filter(|t| tri_area(t) > 1e-12 * diag * diag)
+        .collect();
+    if tris.is_empty() {
         return Err(invalid(
             file,
             "footprint",
@@ -589,10 +703,14 @@ fn footprint(file: &Path, mesh: &Mesh) -> Result<Vec<Polygon>> {
             "empty: every triangle projects to zero area in the plane of motion (x-y after up_axis)",
         ));
     }
-    Ok(groups
-        .values()
-        .flat_map(|g| component_footprint(g, eps))
-        .collect())
+    triangle_outlines(&tris, overlap).map_err(|e| {
+        invalid(
+            file,
+            "footprint",
+            format!("{} triangles", tris.len()),
+            &format!("cannot outline the union of the projected triangles: {e}"),
+        )
+    })
 }
 
 fn parse_path_file(file: &Path, origin: [f64; 2]) -> Result<Vec<Pose>> {
@@ -627,7 +745,8 @@ fn parse_path_file(file: &Path, origin: [f64; 2]) -> Result<Vec<Pose>> {
     Ok(poses)
 }
 
-/// The pose of G for an OMPL pose of the mesh origin (module doc).
+/// The pose of G for an OMPL pose of the robot's reference point, G sitting at `offset` from
+/// that point in mesh coordinates (module doc).
 fn g_pose(x: f64, y: f64, theta: f64, origin: [f64; 2]) -> Pose {
     let (s, c) = theta.sin_cos();
     Pose::new(
@@ -638,8 +757,10 @@ fn g_pose(x: f64, y: f64, theta: f64, origin: [f64; 2]) -> Pose {
 }
 
 /// Loads an OMPL.app planar problem `.cfg`, its meshes and the `.path` beside it (same stem),
-/// with cover radii `(R, r)` or the defaults of the module doc.
-pub fn load_ompl_problem(path: &Path, cover: Option<(f64, f64)>) -> Result<OmplProblem> {
+/// with the cover radii asked for (each defaults as in the module doc). A `.path` that exists
+/// is attached to the scene as a [`KnownPath`] `start -> goal` for the truth table.
+pub fn load_ompl_problem(path: &Path, cover: impl Into<CoverRadii>) -> Result<OmplProblem> {
+    let cover: CoverRadii = cover.into();
     let keys = parse_cfg(path, &read(path)?)?;
     let dir = path.parent().unwrap_or(Path::new("."));
     let robot_file = dir.join(cfg_str(path, &keys, "robot")?);
@@ -659,23 +780,37 @@ pub fn load_ompl_problem(path: &Path, cover: Option<(f64, f64)>) -> Result<OmplP
             ));
         }
     }
-    let robot = footprint(&robot_file, &load_dae(&robot_file)?)?;
-    let world = footprint(&world_file, &load_dae(&world_file)?)?;
-    if robot.len() != 1 {
+    let robot_mesh = load_dae(&robot_file)?;
+    let robot = footprint(&robot_file, &robot_mesh, 0.0)?;
+    if robot.polygons.len() != 1 || robot.holes > 0 {
         return Err(invalid(
             &robot_file,
             "footprint",
-            format!("{} polygons", robot.len()),
-            "the robot's footprint must be one convex polygon",
+            format!("{} pieces, {} holes", robot.shapes, robot.holes),
+            "the robot's footprint must be one simple polygon without holes",
         ));
     }
     let robot = robot
+        .polygons
         .into_iter()
         .next()
         .unwrap_or_else(|| Polygon::new(vec![]));
     let rb = robot.bounds();
-    let default = 0.25 * rb.width().min(rb.height());
-    let (big_r, small_r) = cover.unwrap_or((default, default));
+    let mut default = 0.25 * rb.width().min(rb.height());
+    // A thin (non-convex) robot may have no disc of that radius: halve it until one fits.
+    for _ in 0..16 {
+        if !inner_cover(&robot, &CoverParameters::new(default))
+            .discs
+            .is_empty()
+        {
+            break;
+        }
+        default *= 0.5;
+    }
+    let (big_r, small_r) = (
+        cover.obstacle.unwrap_or(default),
+        cover.object.unwrap_or(default),
+    );
     for (k, v) in [("R", big_r), ("r", small_r)] {
         if !(v.is_finite() && v > 0.0) {
             return Err(invalid(
@@ -686,6 +821,7 @@ pub fn load_ompl_problem(path: &Path, cover: Option<(f64, f64)>) -> Result<OmplP
             ));
         }
     }
+    let world = footprint(&world_file, &load_dae(&world_file)?, big_r)?;
     let object = Object::from_input(
         vec![],
         Some(robot),
@@ -700,17 +836,45 @@ pub fn load_ompl_problem(path: &Path, cover: Option<(f64, f64)>) -> Result<OmplP
             "too large: no disc of this radius fits inside the robot footprint",
         ));
     }
-    let obstacles = Obstacles::new(world, vec![], big_r);
-    let warnings = Scene::cover_warnings(&obstacles, big_r);
+    let obstacles = Obstacles::new(world.polygons, vec![], big_r);
+    let mut warnings = Scene::cover_warnings(&obstacles, big_r);
+    if world.holes > 0 {
+        warnings.push(format!(
+            "{}: the world's footprint has {} holes; split into {} overlapping hole-free polygons",
+            world_file.display(),
+            world.holes,
+            obstacles.polygons.len()
+        ));
+    }
     let mut bounds = obstacles.bounds();
     bounds.include_point(&P2::new(vmin[0], vmin[1]));
     bounds.include_point(&P2::new(vmax[0], vmax[1]));
-    let origin = object.origin_in_input;
+    // OMPL.app's reference point: the robot's vertex centroid with z = 0 (module doc).
+    let reference = [robot_mesh.centre[0], robot_mesh.centre[1]];
+    let offset = [
+        object.origin_in_input[0] - reference[0],
+        object.origin_in_input[1] - reference[1],
+    ];
     let probe = |name: &str, p: [f64; 3]| Probe {
         name: name.to_string(),
-        pose: g_pose(p[0], p[1], p[2], origin),
+        pose: g_pose(p[0], p[1], p[2], offset),
         region: None,
     };
+    let path_file = path.with_extension("path");
+    let solution = if path_file.is_file() {
+        Some(parse_path_file(&path_file, offset)?)
+    } else {
+        None
+    };
+    let known_paths = solution
+        .iter()
+        .map(|poses| KnownPath {
+            from: "start".to_string(),
+            to: "goal".to_string(),
+            poses: poses.clone(),
+            source: path_file.display().to_string(),
+        })
+        .collect();
     let scene = Scene {
         name: path.file_stem().map_or_else(
             || path.display().to_string(),
@@ -729,23 +893,33 @@ pub fn load_ompl_problem(path: &Path, cover: Option<(f64, f64)>) -> Result<OmplP
         probes: vec![probe("start", start), probe("goal", goal)],
         truth: DesignedTruth::default(),
         warnings,
-    };
-    let path_file = path.with_extension("path");
-    let solution = if path_file.is_file() {
-        Some(parse_path_file(&path_file, origin)?)
-    } else {
-        None
+        known_paths,
+        queries: vec![],
     };
     Ok(OmplProblem {
         scene,
         solution_file: solution.as_ref().map(|_| path_file),
         solution,
+        reference,
     })
 }
 
 /// [`load_ompl_problem`] keeping only the scene.
-pub fn load_ompl_scene(path: &Path, cover: Option<(f64, f64)>) -> Result<Scene> {
+pub fn load_ompl_scene(path: &Path, cover: impl Into<CoverRadii>) -> Result<Scene> {
     Ok(load_ompl_problem(path, cover)?.scene)
+}
+
+/// The shipped solution's check for a `SCENE` argument naming an OMPL.app problem (with its
+/// cover radii, `problem.cfg:R=..,r=..`); `None` for other specs or without a `.path`.
+pub fn solution_report_for_spec(spec: &str) -> Result<Option<SolutionReport>> {
+    let Some((file, params)) = super::split_file_spec(spec) else {
+        return Ok(None);
+    };
+    if !file.ends_with(".cfg") {
+        return Ok(None);
+    }
+    let cover = CoverRadii::parse(params, spec)?;
+    Ok(check_solution(&load_ompl_problem(Path::new(file), cover)?))
 }
 
 /// Checks the shipped solution as a witness `start -> path -> goal` for the polygons and the
@@ -774,69 +948,18 @@ pub fn check_solution(problem: &OmplProblem) -> Option<SolutionReport> {
 mod tests {
     use super::*;
 
-    fn tri(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> [P2; 3] {
-        [
-            P2::new(a[0], a[1]),
-            P2::new(b[0], b[1]),
-            P2::new(c[0], c[1]),
-        ]
+    #[test]
+    fn xml_depth_scan() {
+        assert_eq!(xml_too_deep("", 2), None);
+        assert_eq!(xml_too_deep("<a><b/><b></b></a>", 2), None);
+        assert_eq!(xml_too_deep("<a>\n<b>\n<c>", 2), Some(3));
+        assert_eq!(xml_too_deep("<a><!-- <b><c> --><x a='>'/></a>", 1), None);
+        assert_eq!(xml_too_deep("<?xml version=\"1.0\"?><a/>", 0), None);
+        assert_eq!(xml_too_deep("<?xml version=\"1.0\"?><a>", 0), Some(1));
     }
 
     #[test]
-    fn degenerate_hull_inputs() {
-        assert!(convex_hull(&[]).is_empty());
-        assert_eq!(
-            convex_hull(&[P2::new(1.0, 1.0), P2::new(1.0, 1.0)]).len(),
-            1
-        );
-        let line = [P2::new(0.0, 0.0), P2::new(1.0, 0.0), P2::new(2.0, 0.0)];
-        assert_eq!(convex_hull(&line).len(), 2);
-    }
-
-    #[test]
-    fn square_caps_become_one_hull() {
-        // top and bottom caps of a unit box: four triangles, two of them duplicates
-        let t = vec![
-            tri([0., 0.], [1., 0.], [1., 1.]),
-            tri([0., 0.], [1., 1.], [0., 1.]),
-            tri([0., 0.], [1., 1.], [1., 0.]),
-            tri([0., 0.], [0., 1.], [1., 1.]),
-        ];
-        let f = component_footprint(&t, 1e-9);
-        assert_eq!(f.len(), 1);
-        assert!((f[0].area() - 1.0).abs() < 1e-12);
-    }
-
-    #[test]
-    fn l_shape_is_kept_as_triangles() {
-        // L = [0,2]x[0,1] joined with [0,1]x[1,2]; its hull would cover the notch
-        let t = vec![
-            tri([0., 0.], [2., 0.], [2., 1.]),
-            tri([0., 0.], [2., 1.], [0., 1.]),
-            tri([0., 1.], [1., 1.], [1., 2.]),
-            tri([0., 1.], [1., 2.], [0., 2.]),
-        ];
-        let f = component_footprint(&t, 1e-9);
-        assert_eq!(f.len(), 4);
-        let notch = P2::new(1.5, 1.5);
-        assert!(f.iter().all(|p| !p.contains(&notch)));
-        let area: f64 = f.iter().map(|p| p.area()).sum();
-        assert!((area - 3.0).abs() < 1e-12);
-    }
-
-    #[test]
-    fn overlapping_triangles_do_not_fill_a_hull() {
-        // two overlapping triangles that do not fill their hull
-        let t = vec![
-            tri([0., 0.], [2., 0.], [0., 2.]),
-            tri([2., 0.], [2., 2.], [0.5, 0.5]),
-        ];
-        let f = component_footprint(&t, 1e-9);
-        assert_eq!(f.len(), 2);
-    }
-
-    #[test]
-    fn g_pose_rotates_the_origin_offset() {
+    fn g_pose_rotates_the_offset() {
         let p = g_pose(1.0, 2.0, std::f64::consts::FRAC_PI_2, [0.5, 0.0]);
         assert!((p.x - 1.0).abs() < 1e-12 && (p.y - 2.5).abs() < 1e-12);
     }

@@ -51,6 +51,9 @@ pub struct SceneFile {
     pub probe: Vec<ProbeFile>,
     #[serde(default)]
     pub truth: TruthFile,
+    /// The probe pairs asked about (default: every pair); see [`Scene::queries`].
+    #[serde(default)]
+    pub queries: Vec<[String; 2]>,
 }
 
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
@@ -153,6 +156,33 @@ fn check_polygon(out: &mut Vec<FieldProblem>, field: &str, v: &[[f64; 2]]) -> Op
 /// Checks probes (non-empty distinct names, finite poses, inside `bounds` when given, known
 /// regions) and designed truth (distinct region names, `connected` naming known regions).
 /// `probe_field` names the probe list in the input (`probe` in TOML, `probes` in JSON).
+/// Every query names two different probes of the scene.
+pub(crate) fn check_queries(
+    out: &mut Vec<FieldProblem>,
+    field: &str,
+    probes: &[Probe],
+    queries: &[[String; 2]],
+) {
+    for (i, q) in queries.iter().enumerate() {
+        for (k, name) in q.iter().enumerate() {
+            if !probes.iter().any(|p| &p.name == name) {
+                out.push(FieldProblem::new(
+                    format!("{field}[{i}][{k}]"),
+                    name,
+                    "no probe has this name",
+                ));
+            }
+        }
+        if q[0] == q[1] {
+            out.push(FieldProblem::new(
+                format!("{field}[{i}]"),
+                format!("{q:?}"),
+                "a query needs two different probes",
+            ));
+        }
+    }
+}
+
 pub(crate) fn check_probes_and_truth(
     out: &mut Vec<FieldProblem>,
     probe_field: &str,
@@ -296,6 +326,7 @@ impl SceneFile {
                 region: p.region.clone(),
             })
             .collect();
+        check_queries(&mut out, "queries", &probes, &self.queries);
         let truth = DesignedTruth {
             regions: self.truth.regions.clone(),
             connected: self.truth.connected.clone(),
@@ -395,6 +426,8 @@ impl SceneFile {
                 connected: self.truth.connected.clone(),
             },
             warnings,
+            known_paths: vec![],
+            queries: self.queries.clone(),
         })
     }
 }
@@ -456,6 +489,7 @@ impl Scene {
                 regions: self.truth.regions.clone(),
                 connected: self.truth.connected.clone(),
             },
+            queries: self.queries.clone(),
         }
     }
 }

@@ -6,7 +6,7 @@
 
 mod file;
 
-pub(crate) use file::check_probes_and_truth;
+pub(crate) use file::{check_probes_and_truth, check_queries};
 pub use file::{load_scene_file, parse_scene_toml, SceneFile};
 
 use crate::cover::{inner_cover, CoverParameters};
@@ -284,6 +284,21 @@ impl DesignedTruth {
     }
 }
 
+/// A path between two probes that came with the scene (e.g. the `.path` solution an OMPL.app
+/// problem ships), as poses of G. It is a claim, not a fact: the truth table checks it for each
+/// geometry with the independent checker and uses it only where it passes.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct KnownPath {
+    /// Probe the path starts at (the path's first pose should be near it; the checker joins
+    /// the probe to the first pose by a certified segment).
+    pub from: String,
+    /// Probe the path ends at.
+    pub to: String,
+    pub poses: Vec<Pose>,
+    /// Where the path came from (a file name), for reports.
+    pub source: String,
+}
+
 /// Where a scene came from.
 #[derive(Clone, Debug, Serialize)]
 #[serde(tag = "kind", rename_all = "lowercase")]
@@ -313,6 +328,13 @@ pub struct Scene {
     pub truth: DesignedTruth,
     /// Non-fatal remarks found while building (e.g. a polygon too thin for the cover).
     pub warnings: Vec<String>,
+    /// Paths that came with the scene, checked by the truth table ([`KnownPath`]).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub known_paths: Vec<KnownPath>,
+    /// The probe pairs that are asked about; empty means every pair. The truth table searches
+    /// and lists only these pairs, so the score counts only them.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub queries: Vec<[String; 2]>,
 }
 
 impl Scene {
@@ -353,6 +375,8 @@ impl Scene {
                 .collect(),
             truth: DesignedTruth::default(),
             warnings: vec![],
+            known_paths: vec![],
+            queries: vec![],
         }
     }
 
@@ -382,6 +406,15 @@ impl Scene {
     /// Whether the real geometry is polygons (else explicit discs are the real geometry).
     pub fn has_polygons(&self) -> bool {
         !self.obstacles.polygons.is_empty() || self.object.polygon.is_some()
+    }
+
+    /// Whether the pair `a`-`b` (either order) is asked about ([`Scene::queries`]).
+    pub fn is_queried(&self, a: &str, b: &str) -> bool {
+        self.queries.is_empty()
+            || self
+                .queries
+                .iter()
+                .any(|[x, y]| (x == a && y == b) || (x == b && y == a))
     }
 
     pub fn probe(&self, name: &str) -> Option<&Probe> {

@@ -248,6 +248,8 @@ mod tests {
             probes: vec![],
             truth: DesignedTruth::default(),
             warnings: vec![],
+            known_paths: vec![],
+            queries: vec![],
         }
     }
 

@@ -27,8 +27,8 @@ pub use checker::{check_path, check_witness, PathCheck, Target};
 pub use planner::{find_escape, find_path, WitnessOptions, WitnessPlanner, WitnessResult};
 pub use score::{score, Score};
 pub use table::{
-    truth_table, EscapeTruth, Fact, PairTruth, SearchStats, TruthOptions, TruthSource, TruthStatus,
-    TruthTable,
+    truth_table, EscapeTruth, Fact, KnownPathCheck, PairTruth, SearchStats, TruthOptions,
+    TruthSource, TruthStatus, TruthTable,
 };
 
 use crate::collision::{BallModel, PolygonModel};

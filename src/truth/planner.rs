@@ -726,6 +726,8 @@ mod tests {
             probes: vec![],
             truth: DesignedTruth::default(),
             warnings: vec![],
+            known_paths: vec![],
+            queries: vec![],
         }
     }
 

@@ -45,6 +45,7 @@ fn why_connected(p: &super::table::Fact, g: &str) -> Option<String> {
     (p.status == TruthStatus::Connected).then(|| {
         let how = match p.source {
             super::table::TruthSource::Witness => "a checked witness",
+            super::table::TruthSource::Shipped => "the scene's shipped path (checked)",
             super::table::TruthSource::Designed => "designed truth",
             _ => "known truth",
         };

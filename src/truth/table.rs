@@ -8,7 +8,7 @@
 //! only.
 
 use super::planner::{WitnessOptions, WitnessPlanner};
-use super::Geometry;
+use super::{check_witness, Geometry, Target};
 use crate::scene::Scene;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -33,6 +33,9 @@ pub enum TruthStatus {
 pub enum TruthSource {
     /// A path (or chain of paths) that passed the checker.
     Witness,
+    /// A path that came with the scene ([`crate::scene::KnownPath`], e.g. an OMPL.app
+    /// problem's `.path`) and passed the checker for this geometry.
+    Shipped,
     /// The scene's designed truth.
     Designed,
     /// A clearance evaluation of the probe itself.
@@ -151,6 +154,21 @@ pub struct TruthTable {
     pub ball_collisions: Vec<String>,
     pub stats: BTreeMap<String, SearchStats>,
     pub time_ms: f64,
+    /// The scene's known paths, each checked for both geometries.
+    #[serde(default)]
+    pub known_paths: Vec<KnownPathCheck>,
+}
+
+/// A known path of the scene as the checker found it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct KnownPathCheck {
+    pub from: String,
+    pub to: String,
+    pub source: String,
+    /// The geometries it is a witness for (checked `from -> poses -> to`).
+    pub holds_for: Vec<Geometry>,
+    /// Why it failed, per geometry it does not hold for.
+    pub failures: Vec<String>,
 }
 
 impl TruthTable {
@@ -372,8 +390,55 @@ pub fn truth_table(scene: &Scene, options: &TruthOptions) -> TruthTable {
         }
     }
 
-    // Polygons first: their witnesses hold for the ball model too.
+    // Known paths of the scene, checked for each geometry; the ones that pass connect their
+    // probes before any search.
+    let index_of = |name: &str| scene.probes.iter().position(|p| p.name == name);
     let mut poly_uf = UnionFind::new(n + 1);
+    let mut ball_known = UnionFind::new(n + 1);
+    let mut shipped: Vec<(usize, usize, Geometry)> = Vec::new();
+    let mut known_paths = Vec::new();
+    for k in &scene.known_paths {
+        let mut check = KnownPathCheck {
+            from: k.from.clone(),
+            to: k.to.clone(),
+            source: k.source.clone(),
+            holds_for: vec![],
+            failures: vec![],
+        };
+        match (index_of(&k.from), index_of(&k.to)) {
+            (Some(i), Some(j)) => {
+                let (a, b) = (scene.probes[i].pose, scene.probes[j].pose);
+                for g in [Geometry::Polygons, Geometry::Ball] {
+                    let c = check_witness(scene, g, &a, &Target::Pose(b), &k.poses);
+                    if c.valid {
+                        check.holds_for.push(g);
+                        shipped.push((i, j, g));
+                        match g {
+                            Geometry::Polygons => poly_uf.union(i, j),
+                            Geometry::Ball => ball_known.union(i, j),
+                        }
+                    } else {
+                        check.failures.push(format!(
+                            "{g}: {}",
+                            c.failure.unwrap_or_else(|| "not valid".into())
+                        ));
+                    }
+                }
+            }
+            _ => check
+                .failures
+                .push("a probe it names is not in the scene".to_string()),
+        }
+        known_paths.push(check);
+    }
+    let is_shipped = |i: usize, j: usize, g: Geometry| {
+        shipped
+            .iter()
+            .any(|&(a, b, h)| h == g && ((a, b) == (i, j) || (a, b) == (j, i)))
+    };
+    let asked = |i: usize, j: usize| scene.is_queried(&scene.probes[i].name, &scene.probes[j].name);
+
+    // Polygons first: their witnesses hold for the ball model too.
     let mut st = SearchStats::default();
     let skip_designed = !options.search_designed_disconnected;
     search_geometry(
@@ -383,7 +448,7 @@ pub fn truth_table(scene: &Scene, options: &TruthOptions) -> TruthTable {
         &mut poly_uf,
         options,
         1,
-        &|i, j| skip_designed && designed.pair(i, j) == Some(false),
+        &|i, j| !asked(i, j) || (skip_designed && designed.pair(i, j) == Some(false)),
         &|i| skip_designed && designed.escapes(i) == Some(false),
         &designed,
         &mut st,
@@ -395,7 +460,7 @@ pub fn truth_table(scene: &Scene, options: &TruthOptions) -> TruthTable {
     for i in 0..=n {
         for j in 0..i {
             let free_both = |k: usize| k == n || ball_free[k];
-            if free_both(i) && free_both(j) && poly_uf.same(i, j) {
+            if free_both(i) && free_both(j) && (poly_uf.same(i, j) || ball_known.same(i, j)) {
                 ball_uf.union(i, j);
             }
         }
@@ -410,7 +475,7 @@ pub fn truth_table(scene: &Scene, options: &TruthOptions) -> TruthTable {
         &mut ball_uf,
         options,
         1 << 32,
-        &|_, _| same_geometry,
+        &|i, j| same_geometry || !asked(i, j),
         &|_| same_geometry,
         &designed,
         &mut st,
@@ -423,8 +488,17 @@ pub fn truth_table(scene: &Scene, options: &TruthOptions) -> TruthTable {
                 j: usize,
                 designed_pair: Option<bool>,
                 polygons: bool| {
+        let g = if polygons {
+            Geometry::Polygons
+        } else {
+            Geometry::Ball
+        };
         if !free[i] || (j < n && !free[j]) {
             Fact::new(TruthStatus::Collision, TruthSource::Clearance)
+        } else if j < n
+            && (is_shipped(i, j, g) || (!polygons && is_shipped(i, j, Geometry::Polygons)))
+        {
+            Fact::new(TruthStatus::Connected, TruthSource::Shipped)
         } else if uf.same(i, j) {
             Fact::new(TruthStatus::Connected, TruthSource::Witness)
         } else if designed_pair == Some(true) {
@@ -440,6 +514,9 @@ pub fn truth_table(scene: &Scene, options: &TruthOptions) -> TruthTable {
     let mut pairs = Vec::new();
     for i in 0..n {
         for j in (i + 1)..n {
+            if !asked(i, j) {
+                continue;
+            }
             let d = designed.pair(i, j);
             let polygons = fact(&poly_free, &mut poly_uf, i, j, d, true);
             let ball = fact(&ball_free, &mut ball_uf, i, j, d, false);
@@ -489,6 +566,10 @@ pub fn truth_table(scene: &Scene, options: &TruthOptions) -> TruthTable {
     let mut k = 0;
     for i in 0..n {
         for j in (i + 1)..n {
+            if !scene.queries.is_empty() {
+                complete = false;
+                break;
+            }
             let p = &pairs[k];
             k += 1;
             if !(poly_free[i] && poly_free[j]) {
@@ -501,6 +582,8 @@ pub fn truth_table(scene: &Scene, options: &TruthOptions) -> TruthTable {
             }
         }
     }
+    // (Only over all pairs: with a query list the pairs above are a subset.)
+    let complete = complete && scene.queries.is_empty();
     let components_true = if complete && !free_idx.is_empty() {
         let mut roots: Vec<usize> = free_idx.iter().map(|&i| comp.find(i)).collect();
         roots.sort_unstable();
@@ -525,5 +608,6 @@ pub fn truth_table(scene: &Scene, options: &TruthOptions) -> TruthTable {
             .collect(),
         stats,
         time_ms: t0.elapsed().as_secs_f64() * 1e3,
+        known_paths,
     }
 }
