@@ -157,7 +157,7 @@ fn smoke_results_as_ompl_log() {
         col("components_found"),
         col("soundness_violations"),
     );
-    let (case, repeat) = (col("case"), col("repeat"));
+    let (case, repeat) = (col("case_id"), col("repeat"));
     for run in &p.runs {
         assert_eq!(run.len(), RUN_PROPERTIES.len(), "{run:?}");
         let row = results
@@ -176,8 +176,64 @@ fn smoke_results_as_ompl_log() {
         assert_eq!(run[comps], row.components_found.unwrap().to_string());
         assert_eq!(run[viol], "0");
         let t: f64 = run[time].parse().unwrap();
-        assert!((t - row.build_ms.unwrap() / 1e3).abs() <= 1e-12 * t.max(1.0));
+        assert!((t - row.total_ms.unwrap() / 1e3).abs() <= 1e-12 * t.max(1.0));
+        assert_eq!(run[col("solved")], if cert { "1" } else { "0" });
+        assert_eq!(run[col("scene")], row.scene_spec);
     }
     // The smoke suite's ring is caged: some run is certified, and the open corridor is not.
     assert!(p.runs.iter().any(|r| r[certified] == "1"));
+
+    // OMPL's ompl_benchmark_statistics.py rules, reimplemented in Python (SQLite), load it.
+    sqlite_load(&text, results.runs.len());
+}
+
+/// Loads the log with `tests/fixtures/ompl_log_sqlite.py` (the column rules of OMPL's
+/// `scripts/ompl_benchmark_statistics.py`, written for cagebench) and checks one row per run.
+/// Skips, saying so, without python3.
+fn sqlite_load(text: &str, runs: usize) {
+    let tmp = tempfile::tempdir().unwrap();
+    let log = tmp.path().join("smoke.log");
+    std::fs::write(&log, text).unwrap();
+    let db = tmp.path().join("smoke.db");
+    let script = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fixtures/ompl_log_sqlite.py"
+    );
+    let out = match std::process::Command::new("python3")
+        .arg(script)
+        .arg(&db)
+        .arg(&log)
+        .output()
+    {
+        Ok(o) => o,
+        Err(e) => {
+            eprintln!("SKIPPED the SQLite load: cannot run python3 ({e})");
+            return;
+        }
+    };
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "loader failed:\n{stdout}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_str(stdout.trim()).unwrap();
+    assert_eq!(v["runs"].as_u64().unwrap() as usize, runs, "{v}");
+    assert_eq!(v["planners"], 1, "{v}");
+    assert_eq!(v["experiments"], 1, "{v}");
+    assert_eq!(
+        v["distinct_case_repeat"].as_u64().unwrap() as usize,
+        runs,
+        "{v}"
+    );
+    assert_eq!(v["null_time"], 0, "{v}");
+    assert!(
+        v["settings"]
+            .as_str()
+            .unwrap()
+            .contains("eps_frac REAL = 0.30"),
+        "{v}"
+    );
+    assert!(v["solved"].as_u64().unwrap() > 0, "{v}");
+    assert!(v["views"].as_u64().unwrap() > 0, "{v}");
 }

@@ -4,19 +4,37 @@
 //!
 //! One "planner" per method and parameter set as given in the suite (the run row's
 //! [`RunRow::method_label`], e.g. `slice eps_frac=0.30`); one run per row of `runs.csv`, over all
-//! scenes of the suite (the `case` property tells them apart; the setup block lists each case's
-//! scene). Per-run properties, in this order: see [`RUN_PROPERTIES`].
+//! scenes of the suite (the `case_id` and `scene` properties tell them apart; the setup block
+//! also lists each case's scene). Per-run properties, in this order: see [`RUN_PROPERTIES`].
 //!
-//! `status` uses OMPL's `ompl::base::PlannerStatus` values ([`STATUS_NAMES`], in OMPL's order):
-//! a run that proved some probe pair disconnected or some probe caged is `Infeasible`; a run
-//! that showed a checked path for a pair (ground-truth planners) and certified nothing is
-//! `Exact solution`; a run that failed is `Abort`; any other run is `Unknown status` (it proved
-//! nothing). `solved` follows OMPL (true iff a solution path was found), so certified
-//! non-existence has `solved` false and `certified` true. cagebench does not measure memory:
-//! `memory` is 0 in every run, and the limits are 0 (none).
-
+//! # What `ompl_benchmark_statistics.py` needs (OMPL `scripts/`)
+//!
+//! `readBenchmarkLog` adds one column to its `runs` table per property, by
+//! `ALTER TABLE runs ADD <name> <type>` with the name and type pasted into the SQL unquoted
+//! (the name's words joined by `_`), and inserts the values split at `"; "`, empty, `nan` and
+//! `inf` becoming NULL. So a property name must be a plain identifier that is no SQL keyword
+//! (a property once named `case` stopped the script with a syntax error; it is `case_id` now,
+//! and [`SQL_KEYWORDS`] guards the rest), a type one word, and no value may hold `"; "` or a
+//! line break. Its views (`computeViews`) read the columns `solved` and `time`; its plots take
+//! only BOOLEAN, ENUM, INTEGER and REAL columns (the `scene` text column is skipped there).
+//! The planner's common properties become its `settings` text: here the method parameters
+//! that are the same in all of the planner's runs, as `name TYPE = value` lines like OMPL's
+//! own planner parameters.
+//!
+//! # Values
+//!
+//! - `status` uses OMPL's `ompl::base::PlannerStatus` values ([`STATUS_NAMES`], in OMPL's
+//!   order): a run that proved some probe pair disconnected or some probe caged is
+//!   `Infeasible`; a run that showed a checked path for a pair (ground-truth planners) and
+//!   certified nothing is `Exact solution`; a run that failed is `Abort`; any other run is
+//!   `Unknown status` (it proved nothing).
+//! - `solved`: the run answered, with a certificate (`Infeasible`) or a checked witness
+//!   (`Exact solution`); `certified` tells the two apart.
+//! - `time`: the run's total time in seconds (preparation, build, queries, volumes).
+//! - memory: the harness does not measure it, so there is no `memory` property (a column of
+//!   zeros would read as measured); the limits are 0 (none).
 use crate::error::{Error, Result};
-use crate::harness::rows::{read_meta, Meta, PairRow, Results, RunRow};
+use crate::harness::rows::{decode_params, read_meta, Meta, PairRow, Results, RunRow};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -42,7 +60,6 @@ const INFEASIBLE: usize = 9;
 /// The per-run properties written for every planner: `(name, type)`.
 pub const RUN_PROPERTIES: [(&str, &str); 13] = [
     ("time", "REAL"),
-    ("memory", "REAL"),
     ("status", "ENUM"),
     ("solved", "BOOLEAN"),
     ("certified", "BOOLEAN"),
@@ -52,9 +69,173 @@ pub const RUN_PROPERTIES: [(&str, &str); 13] = [
     ("soundness_violations", "INTEGER"),
     ("pairs_disconnected", "INTEGER"),
     ("probes_caged", "INTEGER"),
-    ("case", "INTEGER"),
+    ("case_id", "INTEGER"),
     ("repeat", "INTEGER"),
+    ("scene", "VARCHAR(512)"),
 ];
+
+/// SQLite's keywords (sqlite.org, "SQL As Understood By SQLite": keywords), upper case. A
+/// property name the log writes must be none of them (module doc).
+pub const SQL_KEYWORDS: [&str; 147] = [
+    "ABORT",
+    "ACTION",
+    "ADD",
+    "AFTER",
+    "ALL",
+    "ALTER",
+    "ALWAYS",
+    "ANALYZE",
+    "AND",
+    "AS",
+    "ASC",
+    "ATTACH",
+    "AUTOINCREMENT",
+    "BEFORE",
+    "BEGIN",
+    "BETWEEN",
+    "BY",
+    "CASCADE",
+    "CASE",
+    "CAST",
+    "CHECK",
+    "COLLATE",
+    "COLUMN",
+    "COMMIT",
+    "CONFLICT",
+    "CONSTRAINT",
+    "CREATE",
+    "CROSS",
+    "CURRENT",
+    "CURRENT_DATE",
+    "CURRENT_TIME",
+    "CURRENT_TIMESTAMP",
+    "DATABASE",
+    "DEFAULT",
+    "DEFERRABLE",
+    "DEFERRED",
+    "DELETE",
+    "DESC",
+    "DETACH",
+    "DISTINCT",
+    "DO",
+    "DROP",
+    "EACH",
+    "ELSE",
+    "END",
+    "ESCAPE",
+    "EXCEPT",
+    "EXCLUDE",
+    "EXCLUSIVE",
+    "EXISTS",
+    "EXPLAIN",
+    "FAIL",
+    "FILTER",
+    "FIRST",
+    "FOLLOWING",
+    "FOR",
+    "FOREIGN",
+    "FROM",
+    "FULL",
+    "GENERATED",
+    "GLOB",
+    "GROUP",
+    "GROUPS",
+    "HAVING",
+    "IF",
+    "IGNORE",
+    "IMMEDIATE",
+    "IN",
+    "INDEX",
+    "INDEXED",
+    "INITIALLY",
+    "INNER",
+    "INSERT",
+    "INSTEAD",
+    "INTERSECT",
+    "INTO",
+    "IS",
+    "ISNULL",
+    "JOIN",
+    "KEY",
+    "LAST",
+    "LEFT",
+    "LIKE",
+    "LIMIT",
+    "MATCH",
+    "MATERIALIZED",
+    "NATURAL",
+    "NO",
+    "NOT",
+    "NOTHING",
+    "NOTNULL",
+    "NULL",
+    "NULLS",
+    "OF",
+    "OFFSET",
+    "ON",
+    "OR",
+    "ORDER",
+    "OTHERS",
+    "OUTER",
+    "OVER",
+    "PARTITION",
+    "PLAN",
+    "PRAGMA",
+    "PRECEDING",
+    "PRIMARY",
+    "QUERY",
+    "RAISE",
+    "RANGE",
+    "RECURSIVE",
+    "REFERENCES",
+    "REGEXP",
+    "REINDEX",
+    "RELEASE",
+    "RENAME",
+    "REPLACE",
+    "RESTRICT",
+    "RETURNING",
+    "RIGHT",
+    "ROLLBACK",
+    "ROW",
+    "ROWS",
+    "SAVEPOINT",
+    "SELECT",
+    "SET",
+    "TABLE",
+    "TEMP",
+    "TEMPORARY",
+    "THEN",
+    "TIES",
+    "TO",
+    "TRANSACTION",
+    "TRIGGER",
+    "UNBOUNDED",
+    "UNION",
+    "UNIQUE",
+    "UPDATE",
+    "USING",
+    "VACUUM",
+    "VALUES",
+    "VIEW",
+    "VIRTUAL",
+    "WHEN",
+    "WHERE",
+    "WINDOW",
+    "WITH",
+    "WITHOUT",
+];
+
+/// Whether `name` can be a column name in the script's unquoted SQL: an identifier
+/// (`[A-Za-z_][A-Za-z0-9_]*`) that is no SQL keyword.
+pub fn is_plain_column_name(name: &str) -> bool {
+    let mut chars = name.chars();
+    chars
+        .next()
+        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+        && !SQL_KEYWORDS.contains(&name.to_ascii_uppercase().as_str())
+}
 
 /// The OMPL status of a run (index into [`STATUS_NAMES`]) and whether it is certified.
 fn status_of(run: &RunRow, pairs: &[&PairRow]) -> (usize, bool) {
@@ -91,14 +272,18 @@ fn slices_of(run: &RunRow) -> Option<i64> {
         .or_else(|| run.method_param("slices").and_then(|s| s.parse().ok()))
 }
 
+/// A value in a run line: no `"; "` separator and no line break inside.
+fn run_value(s: &str) -> String {
+    s.replace(['\n', '\r'], " ").replace(';', ",")
+}
+
 /// One run's values, in [`RUN_PROPERTIES`] order.
 fn run_values(run: &RunRow, pairs: &[&PairRow]) -> Vec<String> {
     let (status, certified) = status_of(run, pairs);
     vec![
-        opt(run.build_ms.map(|ms| ms / 1e3)),
-        "0".to_string(),
+        opt(run.total_ms.map(|ms| ms / 1e3)),
         status.to_string(),
-        bool01(status == EXACT).to_string(),
+        bool01(status == EXACT || status == INFEASIBLE).to_string(),
         bool01(certified).to_string(),
         opt(slices_of(run)),
         opt(run.components_found),
@@ -108,7 +293,46 @@ fn run_values(run: &RunRow, pairs: &[&PairRow]) -> Vec<String> {
         opt(run.probes_caged),
         run.case_index.to_string(),
         run.repeat.to_string(),
+        run_value(&run.scene_spec),
     ]
+}
+
+/// The planner's common properties: the method parameters (given, else resolved; `seed`
+/// left out) whose value is the same in every run, as `name TYPE = value` lines (TYPE `REAL`
+/// for numbers, `BOOLEAN` for true/false, else `STRING`).
+fn common_properties(runs: &[&RunRow]) -> Vec<String> {
+    let all: Vec<BTreeMap<String, String>> = runs
+        .iter()
+        .map(|r| {
+            let mut m = decode_params(&r.method_params);
+            for (k, v) in decode_params(&r.method_given) {
+                m.insert(k, v);
+            }
+            m.remove("seed");
+            m
+        })
+        .collect();
+    let Some(first) = all.first() else {
+        return vec![];
+    };
+    first
+        .iter()
+        .filter(|(k, v)| all.iter().all(|m| m.get(*k) == Some(v)))
+        .map(|(k, v)| {
+            let ty = if v.parse::<f64>().is_ok() {
+                "REAL"
+            } else if v == "true" || v == "false" {
+                "BOOLEAN"
+            } else {
+                "STRING"
+            };
+            let name: String = k
+                .chars()
+                .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
+                .collect();
+            format!("{name} {ty} = {}", block_line(v))
+        })
+        .collect()
 }
 
 /// A line of a multi-line string block: never the closing marker, never a line break.
@@ -180,7 +404,8 @@ fn log_text(results: &Results, meta: &Meta) -> std::result::Result<String, std::
             meta.suite_hash, meta.git_commit
         ),
         format!("schedule {}: {}", meta.schedule, meta.timing_note),
-        "time = build time in seconds; memory is not measured by cagebench (always 0)".into(),
+        "time = total time of a run in seconds; memory is not measured (no memory property)".into(),
+        "solved = answered with a certificate (status Infeasible) or a checked witness (Exact solution)".into(),
         "status Infeasible = certified: some probe pair disconnected or some probe caged".into(),
         "each case derives its own seed; the random seed below is not used".into(),
     ] {
@@ -210,7 +435,11 @@ fn log_text(results: &Results, meta: &Meta) -> std::result::Result<String, std::
     writeln!(s, "{} planners", planners.len())?;
     for (label, runs) in &planners {
         writeln!(s, "{}", one_line(label))?;
-        writeln!(s, "0 common properties")?;
+        let common = common_properties(runs);
+        writeln!(s, "{} common properties", common.len())?;
+        for c in &common {
+            writeln!(s, "{c}")?;
+        }
         writeln!(s, "{} properties for each run", RUN_PROPERTIES.len())?;
         for (name, ty) in RUN_PROPERTIES {
             writeln!(s, "{name} {ty}")?;
@@ -270,6 +499,8 @@ mod tests {
         let mut i = lines.iter().position(|l| l.ends_with(" planners")).unwrap() + 1;
         while i < lines.len() {
             let name = lines[i].to_string();
+            let nc: usize = lines[i + 1].split(' ').next().unwrap().parse().unwrap();
+            i += nc;
             let np: usize = lines[i + 2].split(' ').next().unwrap().parse().unwrap();
             let nr_line = i + 3 + np;
             let nr: usize = lines[nr_line].split(' ').next().unwrap().parse().unwrap();
@@ -295,6 +526,7 @@ mod tests {
         let mut failed = run(0, "eps_frac=0.3");
         failed.status = "error".into();
         failed.build_ms = None;
+        failed.total_ms = None;
         failed.components_found = None;
         failed.pairs_disconnected = None;
         failed.probes_caged = None;
@@ -340,12 +572,13 @@ mod tests {
             (rows[1][solved].as_str(), rows[1][cert].as_str()),
             ("0", "0")
         );
-        assert_eq!(rows[1][col("time")], "1.5");
+        assert_eq!(rows[1][col("time")], "2");
         assert_eq!(rows[1][col("eps")], "0.25");
         assert_eq!(name(&rows[2]), "Infeasible");
         assert_eq!(
             (rows[2][solved].as_str(), rows[2][cert].as_str()),
-            ("0", "1")
+            ("1", "1"),
+            "a certificate answers the run"
         );
         let rows = &b[1].1;
         assert_eq!(name(&rows[0]), "Exact solution");
@@ -356,6 +589,27 @@ mod tests {
         for rows in b.iter().map(|x| &x.1) {
             assert!(rows.iter().all(|r| r.len() == RUN_PROPERTIES.len()));
         }
+    }
+
+    #[test]
+    fn property_names_are_plain_columns() {
+        for (name, ty) in RUN_PROPERTIES {
+            assert!(is_plain_column_name(name), "{name}");
+            assert!(!ty.contains(' '), "{ty}");
+        }
+        for bad in ["case", "CASE", "order", "group", "", "1x", "a b", "a-b"] {
+            assert!(!is_plain_column_name(bad), "{bad}");
+        }
+        assert!(is_plain_column_name("case_id"));
+    }
+
+    #[test]
+    fn common_properties_are_the_shared_parameters() {
+        let a = run(0, "eps_frac=0.3;seed=1");
+        let mut b = run(1, "eps_frac=0.3;seed=2");
+        b.method_params = "eps=0.5;slices=7".into();
+        let c = common_properties(&[&a, &b]);
+        assert_eq!(c, ["eps_frac REAL = 0.3", "slices REAL = 7"]);
     }
 
     #[test]
