@@ -247,6 +247,19 @@ fn geometry_triangles(file: &Path, geom: roxmltree::Node) -> Result<Vec<[[f64; 3
             vertices.insert(v.attribute("id").unwrap_or("").to_string(), src.to_string());
         }
     }
+    // Surface primitives this reader does not triangulate: refused, since dropping them would
+    // lose obstacles (Assimp triangulates them).
+    if let Some(p) = mesh.children().find(|c| {
+        c.has_tag_name("polygons") || c.has_tag_name("trifans") || c.has_tag_name("tristrips")
+    }) {
+        return Err(parse_err(
+            file,
+            format!(
+                "geometry `{gid}` <{}>: not supported (only <triangles> and <polylist> of triangles)",
+                p.tag_name().name()
+            ),
+        ));
+    }
     let mut out = vec![];
     for prim in mesh
         .children()
