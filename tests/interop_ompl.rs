@@ -438,6 +438,14 @@ fn nonconvex_robot_in_half_meters_loads() {
     let b = robot.bounds();
     assert!((b.width() - 4.0).abs() < 1e-9 && (b.height() - 4.0).abs() < 1e-9);
     assert!(robot.is_valid());
+    // the default radius follows the arms' width (1 m), not the 4 m bounding box
+    let r = pr.scene.cover.object_radius;
+    assert!(r > 0.2 && r < 0.4, "{r}");
+    assert!(
+        pr.scene.object.discs.len() > 10,
+        "{}",
+        pr.scene.object.discs.len()
+    );
     assert_eq!(pr.scene.obstacles.polygons.len(), 2);
     assert!(pr.solution.is_none());
     let r = solve_slice(&pr.scene);

@@ -42,8 +42,9 @@
 //!   other normals or texture coordinates counts once here and may count more than once in
 //!   Assimp, which then gives another centre for meshes that are not symmetric about it).
 //! - **Cover radii.** Defaults: `r = R = w / 4` with `w` the smaller side of the robot
-//!   footprint's bounding box (gaps that matter are of the robot's size), halved until the
-//!   robot footprint holds a disc of that radius (thin non-convex robots); either can be set
+//!   footprint's bounding box (gaps that matter are of the robot's size); for a robot whose
+//!   inradius (sampled on a 64 x 64 grid) is below 90 % of `w / 2` (a thin non-convex robot)
+//!   half that inradius instead, and halved until the footprint holds a disc; either can be set
 //!   ([`CoverRadii`], the `SCENE` spec `problem.cfg:R=..,r=..`).
 //! - **Bounds.** The scene bounds are the `.cfg` volume joined with the obstacles' bounds. The
 //!   volume is not a wall: cagebench's free space is unbounded.
@@ -694,6 +695,25 @@ fn tri_area(t: &[P2; 3]) -> f64 {
     0.5 * orient(&t[0], &t[1], &t[2]).abs()
 }
 
+/// The largest distance to the boundary over an `n x n` grid of the polygon's bounding box
+/// (a lower bound on its inradius; 0 if no grid point is inside).
+fn sampled_inradius(p: &Polygon, n: usize) -> f64 {
+    let b = p.bounds();
+    let mut best: f64 = 0.0;
+    for i in 0..n {
+        for j in 0..n {
+            let q = P2::new(
+                b.xmin + b.width() * (i as f64 + 0.5) / n as f64,
+                b.ymin + b.height() * (j as f64 + 0.5) / n as f64,
+            );
+            if p.contains(&q) {
+                best = best.max(p.boundary_distance(&q));
+            }
+        }
+    }
+    best
+}
+
 /// The footprint of a mesh in the plane of motion: the union of its projected triangles as
 /// hole-free simple polygons ([`crate::interop::outline`]), holes split with overlap `overlap`.
 fn footprint(file: &Path, mesh: &Mesh, overlap: f64) -> Result<Outlines> {
@@ -810,7 +830,13 @@ pub fn load_ompl_problem(path: &Path, cover: impl Into<CoverRadii>) -> Result<Om
         .unwrap_or_else(|| Polygon::new(vec![]));
     let rb = robot.bounds();
     let mut default = 0.25 * rb.width().min(rb.height());
-    // A thin (non-convex) robot may have no disc of that radius: halve it until one fits.
+    // A non-convex robot thinner than its bounding box (an L, say): half its (sampled)
+    // inradius instead, so that its arms are covered too.
+    let inradius = sampled_inradius(&robot, 64);
+    if inradius < 0.9 * 2.0 * default {
+        default = 0.5 * inradius;
+    }
+    // Should no disc of that radius fit after all: halve it until one does.
     for _ in 0..16 {
         if !inner_cover(&robot, &CoverParameters::new(default))
             .discs
