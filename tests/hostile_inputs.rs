@@ -123,20 +123,22 @@ fn seed() -> u64 {
 }
 
 /// Fuzzes one reader over mutations of `original`, written as `name` into `dir` (beside the
-/// files it refers to). Returns how many cases ran.
+/// files it refers to). Returns how many cases ran and how many inputs the reader accepted.
 fn fuzz(
     dir: &Path,
     name: &str,
     original: &[u8],
     salt: u64,
     load: &dyn Fn(&Path) -> Result<(), String>,
-) -> usize {
+) -> (usize, usize) {
     let mut rng = ChaCha8Rng::seed_from_u64(seed() ^ salt);
     let n = cases();
+    let mut accepted = 0;
     for k in 0..n {
         let input = mutate(original, &mut rng);
         let p = write(dir, name, &input);
         let outcome = catch_unwind(AssertUnwindSafe(|| load(&p)));
+        accepted += usize::from(matches!(outcome, Ok(Ok(()))));
         if outcome.is_err() {
             let keep = std::env::temp_dir().join(format!("cagebench-fuzz-crash-{salt}-{k}-{name}"));
             let _ = std::fs::write(&keep, &input);
@@ -147,7 +149,7 @@ fn fuzz(
             );
         }
     }
-    n
+    (n, accepted)
 }
 
 #[test]
@@ -160,7 +162,12 @@ fn seeded_mutations_of_the_shipped_files_never_panic() {
             .map(|_| ())
             .map_err(|e| e.to_string())
     };
-    let mut total = 0;
+    // (cases, accepted) over all readers.
+    let mut total = (0, 0);
+    let add = |t: &mut (usize, usize), (n, ok): (usize, usize)| {
+        t.0 += n;
+        t.1 += ok;
+    };
     let mut salt = 0u64;
     let mut files: Vec<PathBuf> = std::fs::read_dir(Path::new(ROOT).join("scenarios"))
         .unwrap()
@@ -171,7 +178,7 @@ fn seeded_mutations_of_the_shipped_files_never_panic() {
     for f in &files {
         salt += 1;
         let text = std::fs::read(f).unwrap();
-        total += fuzz(d, "scene.toml", &text, salt, &scene_load);
+        add(&mut total, fuzz(d, "scene.toml", &text, salt, &scene_load));
     }
     // Suites: parsed, checked and expanded (cases listed), never run.
     let mut suites: Vec<PathBuf> = std::fs::read_dir(Path::new(ROOT).join("scenarios/suites"))
@@ -188,12 +195,15 @@ fn seeded_mutations_of_the_shipped_files_never_panic() {
     for f in &suites {
         salt += 1;
         let text = std::fs::read(f).unwrap();
-        total += fuzz(d, "suite.toml", &text, salt, &suite_load);
+        add(&mut total, fuzz(d, "suite.toml", &text, salt, &suite_load));
     }
     // An exported JSON scene.
     let json = cagebench::interop::export::export_json(&load_scene("paper:R=15").unwrap()).unwrap();
     salt += 1;
-    total += fuzz(d, "scene.json", json.as_bytes(), salt, &scene_load);
+    add(
+        &mut total,
+        fuzz(d, "scene.json", json.as_bytes(), salt, &scene_load),
+    );
     // The OMPL.app fixture: the .cfg, then each .dae beside an intact .cfg.
     let fx = Path::new(ROOT).join("tests/fixtures/ompl");
     for f in [
@@ -208,9 +218,14 @@ fn seeded_mutations_of_the_shipped_files_never_panic() {
     for f in ["planar.cfg", "planar_robot.dae", "planar_world.dae"] {
         salt += 1;
         let text = std::fs::read(fx.join(f)).unwrap();
-        total += fuzz(d, f, &text, salt, &cfg_load);
+        add(&mut total, fuzz(d, f, &text, salt, &cfg_load));
         std::fs::copy(fx.join(f), d.join(f)).unwrap();
     }
-    eprintln!("fuzz: {total} mutated inputs, no panic");
-    assert!(total >= 1000, "{total}");
+    eprintln!(
+        "fuzz: {} mutated inputs, {} accepted, the rest refused; no panic",
+        total.0, total.1
+    );
+    assert!(total.0 >= 1000, "{total:?}");
+    // Mutations that keep a file valid must occur, or the readers were never reached.
+    assert!(total.1 >= 50, "{total:?}");
 }

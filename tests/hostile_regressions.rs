@@ -123,3 +123,29 @@ fn inputs_that_once_crashed_or_hung_are_refused() {
     });
     assert!(e.contains("cases") && e.contains("--limit"), "{e}");
 }
+
+#[test]
+fn collada_files_that_once_crashed_are_refused() {
+    let fx = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures");
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    for f in ["planar.cfg", "planar_robot.dae", "planar_world.dae"] {
+        std::fs::copy(fx.join("ompl").join(f), d.join(f)).unwrap();
+    }
+    // Found by the seeded fuzzing (tests/hostile_inputs.rs, seed 7): a `<p>` index that wraps
+    // to 2^64 - 3 after the offset arithmetic (index out of bounds before).
+    std::fs::copy(
+        fx.join("hostile/p_index_world.dae"),
+        d.join("planar_world.dae"),
+    )
+    .unwrap();
+    let e = scene_err(&d.join("planar.cfg"));
+    assert!(e.contains("planar_world.dae"), "{e}");
+    // 30000 nested <node> elements (a stack overflow before).
+    let world = std::fs::read_to_string(fx.join("ompl/planar_world.dae")).unwrap();
+    let deep = world.replacen("<node", &format!("{}<node", "<node>".repeat(30000)), 1);
+    let deep = deep.replacen("</node>", &format!("</node>{}", "</node>".repeat(30000)), 1);
+    std::fs::write(d.join("planar_world.dae"), deep).unwrap();
+    let e = scene_err(&d.join("planar.cfg"));
+    assert!(e.contains("planar_world.dae") && e.contains("deep"), "{e}");
+}

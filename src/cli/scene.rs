@@ -104,11 +104,9 @@ pub fn export_log(a: &ExportLogArgs) -> Result<i32> {
 
 /// For an OMPL.app problem with a `.path` beside it: that path checked as a witness.
 pub(crate) fn ompl_solution_report(spec: &str) -> Result<Option<SolutionReport>> {
-    if !spec.ends_with(".cfg") {
-        return Ok(None);
-    }
-    let problem = crate::interop::ompl_problem::load_ompl_problem(Path::new(spec), None)?;
-    Ok(crate::interop::ompl_problem::check_solution(&problem))
+    Ok(crate::interop::ompl_problem::solution_report_for_spec(
+        spec,
+    )?)
 }
 
 /// The one-line text form of an OMPL.app problem's shipped path, checked.

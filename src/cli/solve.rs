@@ -24,6 +24,10 @@ pub struct SolveArgs {
     /// Seed of the witness searches behind --truth.
     #[arg(long, default_value_t = 1)]
     pub truth_seed: u64,
+    /// Only these probe pairs for the truth table and the score (`a-b,c-d`; default: the
+    /// scene's `queries`, else every pair).
+    #[arg(long, value_name = "A-B,...")]
+    pub pairs: Option<String>,
     /// Print every resolved parameter, not only the ones given.
     #[arg(long)]
     pub verbose: bool,
@@ -89,7 +93,10 @@ pub struct QueryArgs {
 pub fn solve(a: &SolveArgs, out: &mut String) -> Result<i32> {
     let threads = a.method.threads()?;
     let given = a.method.given()?;
-    let s = load_scene(&a.scene)?;
+    let mut s = load_scene(&a.scene)?;
+    if let Some(p) = &a.pairs {
+        s.queries = crate::interop::parse_pairs(p, &s)?;
+    }
     let m = method(&a.method.method)?;
     let opts = SolveOptions {
         threads,

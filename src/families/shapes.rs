@@ -207,6 +207,8 @@ pub(crate) fn assemble(
             connected: parts.connected,
         },
         warnings,
+        known_paths: vec![],
+        queries: vec![],
     };
     check_probes_free(&scene, probe_margin)?;
     Ok(scene)
@@ -240,6 +242,8 @@ pub(crate) fn discs_scene(
         probes,
         truth,
         warnings: Vec::new(),
+        known_paths: vec![],
+        queries: vec![],
     }
 }
 
