@@ -112,14 +112,15 @@ fn violations(scene: &Scene) -> Vec<String> {
     out
 }
 
-fn config() -> Config {
+fn config(half: u64) -> Config {
     let long = std::env::var("CAGEBENCH_LONG_PROPTEST").ok();
     let seed = long
         .as_deref()
         .and_then(|s| s.parse::<u64>().ok())
-        .unwrap_or(0x5eed_ca9e);
+        .unwrap_or(0x5eed_ca9e)
+        .wrapping_add(half);
     Config {
-        cases: if long.is_some() { 64 } else { 4 },
+        cases: if long.is_some() { 32 } else { 2 },
         rng_algorithm: RngAlgorithm::ChaCha,
         rng_seed: RngSeed::Fixed(seed),
         failure_persistence: None,
@@ -128,11 +129,12 @@ fn config() -> Config {
     }
 }
 
-#[test]
-fn no_method_contradicts_a_checked_witness() {
+/// The random property, in two halves with their own fixed seeds so that each stays short
+/// (the default run: 2 + 2 cases).
+fn random_scenes_property(half: u64) {
     let n = light_families().len();
     assert!(n > 0, "no family registered");
-    let mut runner = TestRunner::new(config());
+    let mut runner = TestRunner::new(config(half));
     let strategy = (
         0..n,
         proptest::collection::vec(0.0f64..1.0, 8),
@@ -155,12 +157,66 @@ fn no_method_contradicts_a_checked_witness() {
     }
 }
 
-/// Every family at its defaults, every method: the fixed, named baseline of the property.
 #[test]
-fn family_defaults_have_no_violations() {
+fn no_method_contradicts_a_checked_witness() {
+    random_scenes_property(0);
+}
+
+#[test]
+fn no_method_contradicts_a_checked_witness_second_seed() {
+    random_scenes_property(1);
+}
+
+/// Every family at its defaults, every method: the fixed, named baseline of the property
+/// (one test per family, so that they run side by side and each stays short).
+fn family_defaults_have_no_violations(name: &str) {
+    let f = light_families()
+        .into_iter()
+        .find(|f| f.name() == name)
+        .unwrap_or_else(|| panic!("family {name} not registered"));
+    let scene = build_family(f.name()).unwrap();
+    let v = violations(&scene);
+    assert!(v.is_empty(), "{}: {v:#?}", f.name());
+}
+
+#[test]
+fn every_light_family_has_a_defaults_test() {
+    let tested = ["paper", "ring", "corridor", "ladder", "maze", "slot"];
     for f in light_families() {
-        let scene = build_family(f.name()).unwrap();
-        let v = violations(&scene);
-        assert!(v.is_empty(), "{}: {v:#?}", f.name());
+        assert!(
+            tested.contains(&f.name()),
+            "add a defaults test for {}",
+            f.name()
+        );
     }
+}
+
+#[test]
+fn paper_defaults_have_no_violations() {
+    family_defaults_have_no_violations("paper");
+}
+
+#[test]
+fn ring_defaults_have_no_violations() {
+    family_defaults_have_no_violations("ring");
+}
+
+#[test]
+fn corridor_defaults_have_no_violations() {
+    family_defaults_have_no_violations("corridor");
+}
+
+#[test]
+fn ladder_defaults_have_no_violations() {
+    family_defaults_have_no_violations("ladder");
+}
+
+#[test]
+fn maze_defaults_have_no_violations() {
+    family_defaults_have_no_violations("maze");
+}
+
+#[test]
+fn slot_defaults_have_no_violations() {
+    family_defaults_have_no_violations("slot");
 }
