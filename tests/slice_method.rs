@@ -227,9 +227,12 @@ fn volume_gap_shrinks_with_finer_slices() {
     let s = scene("ring", ring(12.0, 1.5, 4, 0.9), bar(5, 1.0, 2.0), vec![]);
     let mut gaps = Vec::new();
     for slices in ["42", "84", "168"] {
-        let sol =
-            build_slice_solution(&s, &params(&[("slices", slices), ("volume_depth", "5")]), 2)
-                .unwrap();
+        let sol = build_slice_solution(
+            &s,
+            &params(&[("slices", slices), ("volume_refine", "1")]),
+            2,
+        )
+        .unwrap();
         let Location::Component(c) = sol.locate(&Pose::new(0.0, 0.0, 0.0)) else {
             panic!("collision")
         };

@@ -83,6 +83,20 @@ impl BallModel {
             })
     }
 
+    /// Every obstacle disc whose centre lies within `dist` of `c` (and possibly a few more:
+    /// the search radius carries a relative margin against rounding). Non-allocating.
+    pub fn obstacles_near<'a>(&'a self, c: &P2, dist: f64) -> impl Iterator<Item = &'a Disc> {
+        let reach = dist.max(0.0) * (1.0 + 1e-9) + 1e-300;
+        self.tree
+            .locate_within_distance([c.x, c.y], reach * reach)
+            .map(|e| &self.obstacles[e.data])
+    }
+
+    /// The largest obstacle disc radius (0 without obstacles).
+    pub fn max_obstacle_radius(&self) -> f64 {
+        self.max_obstacle_r
+    }
+
     /// Signed distance of the object at `pose`: positive separation, negative penetration.
     pub fn signed_distance(&self, pose: &Pose) -> f64 {
         self.object

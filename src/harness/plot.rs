@@ -5,12 +5,16 @@
 //! - `volume-eps`: upper and lower volume bounds of each bounded component vs eps (`R = 4`,
 //!   else the smallest `R`): the two should converge as eps falls;
 //! - `delta`: the delta-completeness map, kappa vs eps, proved or not, with the theory's line;
-//! - `time-completeness`: completeness vs median time, one series per method.
+//! - `time-completeness`: completeness vs median time, one series per method;
+//! - `volume-refine`: the volume bounds' ratio upper / lower of each bounded component vs
+//!   `volume_refine`;
+//! - `volume-time`: the volume stage's and the build's median time vs `volume_refine`.
 
 use super::median;
 use super::rows::Results;
 use super::table::{
-    component_label, components_of, delta_cell, pairs_of, shrink_of, sweep, theory_kappa, DeltaCell,
+    component_label, components_of, delta_cell, pairs_of, shrink_of, sweep, theory_kappa,
+    volume_levels, DeltaCell,
 };
 use crate::error::{Error, Result};
 use plotters::prelude::*;
@@ -18,12 +22,14 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 /// The plot names `plot` knows.
-pub const NAMES: [&str; 5] = [
+pub const NAMES: [&str; 7] = [
     "time-eps",
     "components-eps",
     "volume-eps",
     "delta",
     "time-completeness",
+    "volume-refine",
+    "volume-time",
 ];
 
 const PALETTE: [RGBColor; 8] = [
@@ -328,6 +334,67 @@ pub fn plot(name: &str, dir: &Path, out: &Path) -> Result<()> {
                 &series,
                 true,
             )
+        }
+        "volume-refine" | "volume-time" => {
+            let mut series = Vec::new();
+            for (group, levels) in volume_levels(&r) {
+                let mut by_label: BTreeMap<String, Points> = BTreeMap::new();
+                let (mut vol, mut build) = (Vec::new(), Vec::new());
+                for l in &levels {
+                    if let Some(v) = l.case.median_volume_ms() {
+                        vol.push((l.refine, v));
+                    }
+                    if let Some(b) = l.case.median_build_ms() {
+                        build.push((l.refine, b));
+                    }
+                    for c in components_of(&r, &l.case).into_iter().filter(|c| c.bounded) {
+                        if let (Some(lo), Some(up)) = (c.volume_lower, c.volume_upper) {
+                            if lo > 0.0 {
+                                by_label
+                                    .entry(component_label(c))
+                                    .or_default()
+                                    .push((l.refine, up / lo));
+                            }
+                        }
+                    }
+                }
+                if name == "volume-refine" {
+                    for (label, pts) in by_label {
+                        let color = PALETTE[series.len() % PALETTE.len()];
+                        series.push(Series::line(format!("{label} ({group})"), pts, color));
+                    }
+                } else {
+                    let color = PALETTE[(series.len() / 2) % PALETTE.len()];
+                    series.push(Series::line(format!("volume stage ({group})"), vol, color));
+                    series.push(Series {
+                        label: format!("build ({group})"),
+                        points: build,
+                        color,
+                        line: true,
+                        dashed: true,
+                        marker: Some(Marker::Hollow),
+                    });
+                }
+            }
+            if name == "volume-refine" {
+                draw(
+                    out,
+                    "Volume bounds: upper / lower vs volume_refine",
+                    "volume_refine",
+                    "upper / lower",
+                    &series,
+                    false,
+                )
+            } else {
+                draw(
+                    out,
+                    "Volume stage and build time vs volume_refine",
+                    "volume_refine",
+                    "median time, one thread (ms)",
+                    &series,
+                    true,
+                )
+            }
         }
         "delta" => {
             let mut proved = Vec::new();

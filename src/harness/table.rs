@@ -28,7 +28,7 @@ pub enum Format {
 }
 
 /// The table names `table` knows.
-pub const NAMES: [&str; 4] = ["table1", "table2", "methods", "delta"];
+pub const NAMES: [&str; 5] = ["table1", "table2", "methods", "delta", "volume"];
 
 /// A rendered-agnostic table.
 #[derive(Clone, Debug, PartialEq)]
@@ -130,6 +130,7 @@ pub fn tables(name: &str, r: &Results) -> Result<Vec<Table>> {
         "table2" => table2(r),
         "methods" => vec![methods(r)],
         "delta" => delta(r),
+        "volume" => volume(r),
         other => {
             return Err(Error::Other(format!(
                 "unknown table `{other}` (known: {})",
@@ -145,6 +146,7 @@ pub fn tables(name: &str, r: &Results) -> Result<Vec<Table>> {
                     "needs runs with a scene parameter `R` and a method parameter `eps_frac`",
                 "delta" =>
                     "needs runs with a scene parameter `kappa` and a method parameter `eps_frac`",
+                "volume" => "needs runs with a method parameter `volume_refine`",
                 _ => "needs successful runs",
             }
         )));
@@ -463,8 +465,9 @@ fn table2(r: &Results) -> Vec<Table> {
                 })
                 .collect();
             let mut notes = vec![
-                "Cells: certified [lower, upper] volume bounds in (x, y, theta), theta in radians; \
-                 components named by the designed regions of their probes (a+b: merged)."
+                "Cells: certified [lower, upper] volume bounds of the ball model's free space in \
+                 (x, y, theta); unit: area x radians (the scene's length unit squared times \
+                 radians); components named by the designed regions of their probes (a+b: merged)."
                     .to_string(),
             ];
             if !unbounded.is_empty() {
@@ -479,6 +482,128 @@ fn table2(r: &Results) -> Vec<Table> {
                 rows,
                 notes,
             })
+        })
+        .collect()
+}
+
+/// One row of the volume convergence: a case with `volume_refine` and its medians.
+pub struct VolumeLevel<'a> {
+    pub refine: f64,
+    pub case: CaseRuns<'a>,
+}
+
+/// Cases with a method parameter `volume_refine`, grouped by scene and the other method
+/// parameters, in refine order.
+pub fn volume_levels(r: &Results) -> Vec<(String, Vec<VolumeLevel<'_>>)> {
+    let mut groups: BTreeMap<String, Vec<VolumeLevel<'_>>> = BTreeMap::new();
+    for case in by_case(r) {
+        if !case.ok() {
+            continue;
+        }
+        let Some(refine) = case
+            .first
+            .method_param("volume_refine")
+            .and_then(|v| v.parse::<f64>().ok())
+        else {
+            continue;
+        };
+        let g = format!(
+            "{}, {}",
+            scene_label(case.first),
+            method_group(case.first, "volume_refine")
+        );
+        groups
+            .entry(g)
+            .or_default()
+            .push(VolumeLevel { refine, case });
+    }
+    groups
+        .into_iter()
+        .map(|(g, mut v)| {
+            v.sort_by(|a, b| a.refine.total_cmp(&b.refine));
+            (g, v)
+        })
+        .collect()
+}
+
+impl CaseRuns<'_> {
+    pub fn median_volume_ms(&self) -> Option<f64> {
+        median(
+            &self
+                .runs
+                .iter()
+                .filter_map(|r| r.volume_ms)
+                .collect::<Vec<_>>(),
+        )
+    }
+}
+
+/// The volume bounds' convergence: ratio upper / lower per bounded component and the
+/// volume stage's median time against `volume_refine`.
+fn volume(r: &Results) -> Vec<Table> {
+    volume_levels(r)
+        .into_iter()
+        .map(|(group, levels)| {
+            let mut labels: Vec<String> = Vec::new();
+            for l in &levels {
+                for c in components_of(r, &l.case).into_iter().filter(|c| c.bounded) {
+                    let lab = component_label(c);
+                    if !labels.contains(&lab) {
+                        labels.push(lab);
+                    }
+                }
+            }
+            let mut header: Vec<String> =
+                ["volume_refine", "build ms", "volume ms", "volume / build"]
+                    .iter()
+                    .map(|s| s.to_string())
+                    .collect();
+            header.extend(
+                labels
+                    .iter()
+                    .map(|l| format!("{l}: upper / lower [lower, upper]")),
+            );
+            let repeats = levels.iter().map(|l| l.case.runs.len()).max().unwrap_or(0);
+            let rows = levels
+                .iter()
+                .map(|l| {
+                    let (b, v) = (l.case.median_build_ms(), l.case.median_volume_ms());
+                    let mut row = vec![
+                        format!("{}", l.refine),
+                        b.map(fmt_ms).unwrap_or("-".into()),
+                        v.map(fmt_ms).unwrap_or("-".into()),
+                        match (b, v) {
+                            (Some(b), Some(v)) if b > 0.0 => format!("{:.1}", v / b),
+                            _ => "-".into(),
+                        },
+                    ];
+                    let comps = components_of(r, &l.case);
+                    for lab in &labels {
+                        let c = comps
+                            .iter()
+                            .find(|c| c.bounded && &component_label(c) == lab);
+                        row.push(
+                            match c.and_then(|c| Some((c.volume_lower?, c.volume_upper?))) {
+                                Some((lo, up)) if lo > 0.0 => {
+                                    format!("{:.3} [{}, {}]", up / lo, fmt_sig(lo), fmt_sig(up))
+                                }
+                                Some((lo, up)) => format!("inf [{}, {}]", fmt_sig(lo), fmt_sig(up)),
+                                None => "-".into(),
+                            },
+                        );
+                    }
+                    row
+                })
+                .collect();
+            Table {
+                title: format!("Volume bounds against volume_refine ({group})"),
+                header,
+                rows,
+                notes: vec![format!(
+                    "Times: medians over {repeats} repeat(s), one thread; the volume stage covers \
+                     every bounded component with probes. Bounds in area x radians."
+                )],
+            }
         })
         .collect()
 }

@@ -37,8 +37,8 @@ pub const DEFAULT_EPS_FRAC: f64 = 0.30;
 pub const DEFAULT_TOLERANCE: f64 = 1e-9;
 /// Default cap on the slice count.
 pub const DEFAULT_MAX_SLICES: usize = 100_000;
-/// Default subdivision depth of the volume quadrature.
-pub const DEFAULT_VOLUME_DEPTH: u32 = 3;
+/// Default refinement level of the volume bounds (see `volume.rs`).
+pub const DEFAULT_VOLUME_REFINE: u32 = 1;
 /// Default of `prune_margin`: drop a collision disc when a ball of twice its radius is buried.
 pub const DEFAULT_PRUNE_MARGIN: f64 = 1.0;
 /// Cell budget of the pruning depth grid.
@@ -62,7 +62,7 @@ pub struct SliceSettings {
     pub rho: f64,
     pub diam: f64,
     pub max_slices: usize,
-    pub volume_depth: u32,
+    pub volume_refine: u32,
     pub prune: PruneRule,
     pub prune_margin: f64,
 }
@@ -223,9 +223,9 @@ impl SliceMethod {
                 doc: "prune=band: a disc of radius rad is dropped when a ball of radius (1 + prune_margin) rad about its centre is buried",
             },
             ParamSpec {
-                key: "volume_depth",
-                default: Some(ParamValue::Int(DEFAULT_VOLUME_DEPTH as i64)),
-                doc: "subdivision depth of the certified volume quadrature",
+                key: "volume_refine",
+                default: Some(ParamValue::Int(DEFAULT_VOLUME_REFINE as i64)),
+                doc: "refinement of the certified volume bounds, 0 to 10: each slice's interval is halved this many times for the integral (both bounds use the displacement over a sub-interval only) and the area of the region minus the discs is computed exactly except in cells around the union's vertices, subdivided 4 + this many times; each level costs about twice the last and never widens the interval",
             },
         ]
     }
@@ -248,10 +248,16 @@ impl SliceMethod {
         };
         let tolerance = rd.positive_f64("tolerance")?.unwrap_or(DEFAULT_TOLERANCE);
         let max_slices = rd.usize("max_slices")?.unwrap_or(DEFAULT_MAX_SLICES);
-        let volume_depth = match rd.usize("volume_depth")? {
-            Some(d) if d > 12 => return Err(rd.reject("volume_depth", d, "at most 12")),
+        let volume_refine = match rd.usize("volume_refine")? {
+            Some(d) if d > volume::MAX_VOLUME_REFINE as usize => {
+                return Err(rd.reject(
+                    "volume_refine",
+                    d,
+                    format!("at most {}", volume::MAX_VOLUME_REFINE),
+                ))
+            }
             Some(d) => d as u32,
-            None => DEFAULT_VOLUME_DEPTH,
+            None => DEFAULT_VOLUME_REFINE,
         };
         let prune = match rd
             .choice("prune", &["boundary", "band", "none", "true", "false"])?
@@ -375,7 +381,7 @@ impl SliceMethod {
             rho,
             diam,
             max_slices,
-            volume_depth,
+            volume_refine,
             prune,
             prune_margin,
         })
@@ -520,7 +526,7 @@ impl SlicePrepared {
             obstacles: self.obstacles,
             object: self.object,
             tol,
-            volume_depth: st.volume_depth,
+            volume_refine: st.volume_refine,
             timings: vec![
                 ("prune_grid".into(), grid_ms),
                 ("slices".into(), slices_ms),
@@ -548,8 +554,8 @@ impl Prepared for SlicePrepared {
         p.insert("diam".into(), ParamValue::Float(s.diam));
         p.insert("max_slices".into(), ParamValue::Int(s.max_slices as i64));
         p.insert(
-            "volume_depth".into(),
-            ParamValue::Int(s.volume_depth as i64),
+            "volume_refine".into(),
+            ParamValue::Int(s.volume_refine as i64),
         );
         p.insert("prune".into(), ParamValue::Str(s.prune.name().into()));
         p.insert("prune_margin".into(), ParamValue::Float(s.prune_margin));

@@ -4,7 +4,7 @@
 use super::cells::{merge_duplicates, SliceCells, SliceFree};
 use super::graph::{orient, triangle_tree, TriEntry};
 use super::partition::Partition;
-use super::volume::SliceGeometry;
+use super::volume::VolumeGeometry;
 use crate::collision::BallModel;
 use crate::error::Result;
 use crate::geometry::{wrap_angle, Disc, Pose};
@@ -28,7 +28,7 @@ pub struct SliceSolution {
     pub(crate) obstacles: Vec<Disc>,
     pub(crate) object: Vec<Disc>,
     pub(crate) tol: f64,
-    pub(crate) volume_depth: u32,
+    pub(crate) volume_refine: u32,
     pub(crate) timings: Vec<(String, f64)>,
     pub(crate) ball: OnceLock<BallModel>,
     pub(crate) pruner: super::Pruner,
@@ -221,9 +221,15 @@ impl Solution for SliceSolution {
         if id == self.infinity || id >= self.n_components {
             return None;
         }
-        let ball = self.ball();
+        let geo = VolumeGeometry {
+            ball: self.ball(),
+            object: &self.object,
+            tol: self.tol,
+            refine: self.volume_refine,
+        };
         let mut lower = 0.0;
         let mut upper = 0.0;
+        let mut slices = 0usize;
         for (k, free) in self.slices.iter().enumerate() {
             let off = self.offsets[k];
             let mine: Vec<bool> = (0..free.n_comps as usize)
@@ -232,23 +238,19 @@ impl Solution for SliceSolution {
             if !mine.iter().any(|&b| b) {
                 continue;
             }
-            let sl = self.partition.slices[k];
-            let geo = SliceGeometry {
-                ball,
-                object: &self.object,
-                phi: sl.phi,
-                reach: sl.reach(),
-                shrink: self.partition.shrink,
-                tol: self.tol,
-                depth: self.volume_depth,
-            };
-            let a = geo.area_bounds(free.triangles.iter().filter(|t| mine[t.comp as usize]));
-            lower += sl.width() * a.lower;
-            upper += sl.width() * a.upper;
+            let v = geo.slice_volume(
+                &self.partition.slices[k],
+                free.triangles.iter().filter(|t| mine[t.comp as usize]),
+            );
+            lower += v.lower;
+            upper += v.upper;
+            slices += 1;
         }
+        // A sum of `slices` non-negative terms: relative error at most `slices` eps.
+        let rel = 2.0 * (slices as f64 + 1.0) * f64::EPSILON;
         Some(VolumeBounds {
-            lower: lower * (1.0 - 1e-12),
-            upper: upper * (1.0 + 1e-12),
+            lower: lower * (1.0 - rel),
+            upper: upper * (1.0 + rel),
         })
     }
 

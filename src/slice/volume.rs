@@ -1,31 +1,70 @@
 //! Certified volume bounds of a bounded component (METHOD.md section 3; the volume estimate of
-//! Varava et al., made two-sided).
+//! Varava et al., made two-sided and convergent).
 //!
-//! Per slice k with orientation interval `U_k` and core orientation `phi_k`, the component's
-//! region is a set of free triangles. Each triangle is classified by adaptive subdivision into
-//! four similar sub-triangles, each enclosed by the disc `B(c, rho_t)` around its centroid:
+//! The component's region in slice k is the union `T_k` of its free triangles. Every free
+//! configuration `(t, theta)` with `theta` in the slice's interval `U_k` that the solution
+//! locates in the component has `t` in `T_k`, so the component's ball-model free volume is
+//! `sum_k integral over U_k of area(T_k minus C(theta))`, where `C(theta)` is the union of the
+//! collision discs `D_ij(theta) = B(X_j - Rot(theta) Y_i, r_i + R_j)` over all obstacle discs
+//! `j` and object discs `i` (not only the slice's pruned, shrunk ones).
 //!
-//! - **certainly free** when every object disc grown by its slice displacement
-//!   `d_i = 2 sin(reach_k / 2) |Y_i|` (reach = largest angular distance from `phi_k` in `U_k`)
-//!   clears every obstacle disc by more than `rho_t + tol` at `(c, phi_k)`: then every
-//!   configuration of `B(c, rho_t) x U_k` is free for the ball model;
-//! - **certainly in collision** when some core disc (radius `r_i - shrink`) penetrates some
-//!   obstacle disc by more than `rho_t + tol` at `(c, phi_k)`: then `B(c, rho_t)` lies inside a
-//!   collision disc of the slice, in collision at every orientation of `U_k`;
-//! - otherwise split, down to `depth` levels, where it stays **uncertain**.
+//! **Sub-intervals.** The integral over `U_k` is cut into sub-intervals `V` independent of the
+//! connectivity slices: `U_k` halved `a` times gives `2^a` intervals of half-width `h_V`
+//! centred at `psi`. For `theta` in `V`, `Rot(theta) Y_i` lies within the chord
+//! `2 sin(h_V / 2) |Y_i|` of `Rot(psi) Y_i`; we use the arc `h_V |Y_i|` (no smaller), because
+//! arcs add up where chords do not: a half of `V` has its grown discs inside `V`'s grown discs
+//! and its shrunk discs around `V`'s shrunk discs, so halving `V` can only tighten both bounds
+//! (with chords, `2 chord(h/2) > chord(h)` breaks this). Per `V`:
 //!
-//! `lower = sum_k |U_k| area(certainly free)`: configurations that are free (ball model) and
-//! lie in the component's approximated region. It is a lower bound for the ball model only (the
-//! real polygons may be larger than their discs).
-//! `upper = sum_k |U_k| area(free triangles minus certainly in collision)`: every free
-//! configuration mapped to the component lies in its regions, so this bounds the free volume of
-//! the component for the ball model, and for the polygons too (their free space is smaller).
-//! The gap is the uncertain area, which shrinks with the depth and with finer slices
-//! (`d_i` and the shrink go to 0).
+//! - lower: `|V| area(T_k minus union of B(X_j - Rot(psi) Y_i, r_i + R_j + h_V |Y_i|))`: the
+//!   object at `psi` grown by its displacement over `V` is free, so every `theta` in `V` is;
+//! - upper: `|V| area(T_k minus union of B(X_j - Rot(psi) Y_i, r_i + R_j - h_V |Y_i|))`: inside
+//!   such a shrunk disc the configuration is in collision at every `theta` of `V`.
+//!
+//! **Areas of a triangle minus a union of discs.** Each triangle is cut by longest-edge-free
+//! 4-way midpoint subdivision until a cell is free of every disc, inside one disc, or touched by
+//! exactly one disc (every other one farther from the cell than its radius + tol, an exact
+//! point-triangle distance). The last case is closed-form: the cell's area minus the area of
+//! its intersection with the disc ([`triangle_disc_area`]). Cells still touched by two or more
+//! discs at the depth limit (they lie around the vertices of the union's boundary, a bounded
+//! number per vertex and level) count 0 for the lower and their whole area for the upper bound.
+//! Interior cells resolve at once and cells along an arc resolve at the first level at which
+//! one disc is left, so the work grows with the number of boundary vertices and the depth, not
+//! with the region's area; the uncertain area falls by 4 per level.
+//!
+//! **Nested refinement.** `volume_refine = L` computes, per slice, every node `V` of the binary
+//! tree of sub-intervals down to depth `L` (cell depth `BASE_CELL_DEPTH + CELL_DEPTH_STEP a` at
+//! tree depth `a`) and combines bottom-up: `lower(V) = max(own, lower(V1) + lower(V2))`,
+//! `upper(V) = min(own, upper(V1) + upper(V2))`. Level `L + 1` only adds nodes below the leaves
+//! of level `L`, so its interval lies inside level `L`'s by construction (floats included: the
+//! same nodes are computed the same way). The cost is at most twice the finest level's.
+//!
+//! **Floats.** Every decision has a margin `tol` (the build's absolute tolerance, at least
+//! about 45 units in the last place of the coordinates): a disc counts as not touching a cell
+//! only when its computed distance exceeds its radius + tol, as containing it only when every
+//! vertex is closer than its radius - tol. The lower side grows each disc by a further `tol`
+//! and the upper side shrinks it by `tol` before the closed-form area, which covers the
+//! rounding of the disc centres (a few units in the last place of the coordinates) and of
+//! `psi`. The closed-form area and each cell's area carry an explicit absolute error bound (see
+//! [`triangle_disc_area`]); the sub-cells' vertices are rounded midpoints, so the sub-cells
+//! tile their parent up to slivers of area at most `4 eps M` times the parent's perimeter
+//! (`M` the coordinates' magnitude), which is added to the error too. Each area sum is then
+//! rounded outwards by the relative bound `2 n eps` of a sum of `n` terms. Lower bounds are
+//! clamped at 0.
 
 use super::cells::FreeTriangle;
+use super::partition::SliceInterval;
 use crate::collision::BallModel;
 use crate::geometry::{Disc, P2};
+
+/// Largest accepted `volume_refine`.
+pub const MAX_VOLUME_REFINE: u32 = 10;
+/// Cell subdivision depth at the root of the sub-interval tree.
+pub const BASE_CELL_DEPTH: u32 = 4;
+/// Extra cell depth per level of the sub-interval tree.
+pub const CELL_DEPTH_STEP: u32 = 1;
+
+const EPS: f64 = f64::EPSILON;
 
 /// Area bounds of one slice's part of a component, in the plane.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -34,88 +73,470 @@ pub struct AreaBounds {
     pub upper: f64,
 }
 
-/// What classifying a region needs about its slice.
-pub struct SliceGeometry<'a> {
-    pub ball: &'a BallModel,
-    pub object: &'a [Disc],
-    pub phi: f64,
-    pub reach: f64,
-    pub shrink: f64,
-    pub tol: f64,
-    pub depth: u32,
+/// Volume bounds (area x radians) of one slice's part of a component.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SliceVolume {
+    pub lower: f64,
+    pub upper: f64,
 }
 
-impl SliceGeometry<'_> {
-    /// Whether every object disc at `(c, phi)` with radius `r_i + grow(i)` clears the
-    /// obstacles by at least `at_least` (`all`), or some disc clears them by at most `at_least`
-    /// (`!all`: used with a negative bound for "penetrates by more than"). Stops early.
-    fn clearance_test(
-        &self,
-        c: &P2,
-        grow: impl Fn(&Disc) -> f64,
-        at_least: f64,
-        all: bool,
-    ) -> bool {
-        let (s, co) = self.phi.sin_cos();
-        let mut it = self.object.iter().map(|d| {
-            let p = P2::new(c.x + co * d.x - s * d.y, c.y + s * d.x + co * d.y);
-            (p, d.r + grow(d))
-        });
-        if all {
-            // Every disc's signed distance >= at_least: no obstacle below it.
-            it.all(|(p, r)| !self.ball.disc_reaches(&p, r, at_least, true))
-        } else {
-            it.any(|(p, r)| self.ball.disc_reaches(&p, r, at_least, false))
-        }
-    }
+/// One obstacle-object disc pair that may touch a triangle during a slice: its collision disc
+/// at orientation `psi` is `B(x - Rot(psi) y, r)` (grown or shrunk by `h |y|`).
+#[derive(Clone, Copy, Debug)]
+struct Pair {
+    x: [f64; 2],
+    y: [f64; 2],
+    r: f64,
+    lever: f64,
+}
 
-    fn classify(&self, t: [[f64; 2]; 3], depth: u32, out: &mut AreaBounds) {
-        let area = 0.5
-            * ((t[1][0] - t[0][0]) * (t[2][1] - t[0][1])
-                - (t[1][1] - t[0][1]) * (t[2][0] - t[0][0]))
-                .abs();
-        if area == 0.0 {
+/// A disc `B(q, rho)` in the plane.
+#[derive(Clone, Copy, Debug)]
+struct Circle {
+    q: [f64; 2],
+    rho: f64,
+}
+
+/// Area of the triangle `t` (either orientation).
+fn tri_area(t: &[[f64; 2]; 3]) -> f64 {
+    0.5 * ((t[1][0] - t[0][0]) * (t[2][1] - t[0][1]) - (t[1][1] - t[0][1]) * (t[2][0] - t[0][0]))
+        .abs()
+}
+
+fn perimeter(t: &[[f64; 2]; 3]) -> f64 {
+    (0..3)
+        .map(|i| {
+            let (a, b) = (t[i], t[(i + 1) % 3]);
+            ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt()
+        })
+        .sum()
+}
+
+fn magnitude(t: &[[f64; 2]; 3]) -> f64 {
+    t.iter()
+        .flat_map(|v| v.iter())
+        .fold(0.0f64, |m, c| m.max(c.abs()))
+}
+
+/// Squared distance from `p` to the closed triangle `t` (0 inside).
+fn point_triangle_distance2(t: &[[f64; 2]; 3], p: [f64; 2]) -> f64 {
+    let cross =
+        |a: [f64; 2], b: [f64; 2]| (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]);
+    let s = [cross(t[0], t[1]), cross(t[1], t[2]), cross(t[2], t[0])];
+    if s.iter().all(|&v| v >= 0.0) || s.iter().all(|&v| v <= 0.0) {
+        return 0.0;
+    }
+    (0..3)
+        .map(|i| {
+            let (a, b) = (t[i], t[(i + 1) % 3]);
+            let d = [b[0] - a[0], b[1] - a[1]];
+            let w = [p[0] - a[0], p[1] - a[1]];
+            let l2 = d[0] * d[0] + d[1] * d[1];
+            let u = if l2 > 0.0 {
+                ((w[0] * d[0] + w[1] * d[1]) / l2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            (w[0] - u * d[0]).powi(2) + (w[1] - u * d[1]).powi(2)
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Signed area of `{s x : x on the segment [u, v], 0 <= s <= 1}` inside the disc of radius
+/// `rho` about the origin (positive when `u -> v` turns counter-clockwise about it).
+fn edge_disc_area(u: [f64; 2], v: [f64; 2], rho: f64) -> f64 {
+    let cross = |a: [f64; 2], b: [f64; 2]| a[0] * b[1] - a[1] * b[0];
+    let sector =
+        |a: [f64; 2], b: [f64; 2]| 0.5 * rho * rho * cross(a, b).atan2(a[0] * b[0] + a[1] * b[1]);
+    let d = [v[0] - u[0], v[1] - u[1]];
+    let a = d[0] * d[0] + d[1] * d[1];
+    if a == 0.0 {
+        return 0.0;
+    }
+    let b = u[0] * d[0] + u[1] * d[1];
+    let c = u[0] * u[0] + u[1] * u[1] - rho * rho;
+    let disc = b * b - a * c;
+    if disc <= 0.0 {
+        return sector(u, v);
+    }
+    let sq = disc.sqrt();
+    let s1 = ((-b - sq) / a).clamp(0.0, 1.0);
+    let s2 = ((-b + sq) / a).clamp(0.0, 1.0);
+    if s1 >= s2 {
+        return sector(u, v);
+    }
+    let p1 = [u[0] + s1 * d[0], u[1] + s1 * d[1]];
+    let p2 = [u[0] + s2 * d[0], u[1] + s2 * d[1]];
+    sector(u, p1) + 0.5 * cross(p1, p2) + sector(p2, v)
+}
+
+/// The area of `triangle minus disc B(q, rho)`'s complement, that is `area(t ∩ B(q, rho))`,
+/// and an absolute bound on its rounding error.
+///
+/// The area is the sum over the three edges of the signed area of the fan from `q` over the
+/// edge, clipped to the disc: straight pieces inside the disc contribute triangles, pieces
+/// outside contribute circular sectors. Error: the coordinates relative to `q` are rounded by
+/// at most `eps M` each (`M` the magnitude of the triangle's and `q`'s coordinates), moving
+/// the triangle's boundary by at most `2 eps M`: at most `2 eps M` times its perimeter in area.
+/// Every edge term is a sum of three terms of magnitude at most `S = (rho + L)^2` (`L` the
+/// largest distance from `q` to a vertex), each computed with a relative error of a few tens
+/// of `eps` (the crossing parameters' cancellation only moves the crossing points along the
+/// circle's tangent, which changes the sector-versus-triangle split by a higher-order amount);
+/// we allow `64 eps S` per edge term, `192 eps S` in all.
+pub fn triangle_disc_area(t: &[[f64; 2]; 3], q: [f64; 2], rho: f64) -> (f64, f64) {
+    let rel = t.map(|v| [v[0] - q[0], v[1] - q[1]]);
+    let mut sum = 0.0;
+    for i in 0..3 {
+        sum += edge_disc_area(rel[i], rel[(i + 1) % 3], rho);
+    }
+    let l = rel
+        .iter()
+        .map(|v| v[0] * v[0] + v[1] * v[1])
+        .fold(0.0, f64::max)
+        .sqrt();
+    let m = magnitude(t).max(q[0].abs()).max(q[1].abs());
+    let s = (rho + l) * (rho + l);
+    let err = 192.0 * EPS * s + 2.0 * EPS * m * perimeter(t);
+    // Clockwise triangles give the negated area.
+    (sum.abs().min(tri_area(t)), err)
+}
+
+/// Bounds on the area of a triangle minus a union of discs, accumulated over cells.
+#[derive(Clone, Copy, Debug, Default)]
+struct Acc {
+    lower: f64,
+    upper: f64,
+    err: f64,
+    terms: u64,
+}
+
+fn sub_cells(t: &[[f64; 2]; 3]) -> [[[f64; 2]; 3]; 4] {
+    let m = |a: [f64; 2], b: [f64; 2]| [(a[0] + b[0]) * 0.5, (a[1] + b[1]) * 0.5];
+    let (m01, m12, m20) = (m(t[0], t[1]), m(t[1], t[2]), m(t[2], t[0]));
+    [
+        [t[0], m01, m20],
+        [m01, t[1], m12],
+        [m20, m12, t[2]],
+        [m01, m12, m20],
+    ]
+}
+
+/// Accumulates bounds on `area(t minus union of discs[idx])` into `acc`. `pool[d]` is the
+/// scratch list of the discs touching a cell of depth `d` (one live cell per depth).
+fn cell_minus_discs(
+    t: &[[f64; 2]; 3],
+    discs: &[Circle],
+    idx: &[u32],
+    depth: u32,
+    tol: f64,
+    pool: &mut [Vec<u32>],
+    acc: &mut Acc,
+) {
+    let area = tri_area(t);
+    if area == 0.0 {
+        return;
+    }
+    let c = [
+        (t[0][0] + t[1][0] + t[2][0]) / 3.0,
+        (t[0][1] + t[1][1] + t[2][1]) / 3.0,
+    ];
+    let rho_c = t
+        .iter()
+        .map(|v| (v[0] - c[0]).powi(2) + (v[1] - c[1]).powi(2))
+        .fold(0.0, f64::max)
+        .sqrt();
+    let (mine, rest) = pool.split_first_mut().expect("a scratch list per depth");
+    let mut touching = std::mem::take(mine);
+    touching.clear();
+    for &k in idx {
+        let d = discs[k as usize];
+        let dc2 = (d.q[0] - c[0]).powi(2) + (d.q[1] - c[1]).powi(2);
+        let far = d.rho + rho_c + 2.0 * tol;
+        if dc2 > far * far {
+            continue;
+        }
+        let lim = d.rho - tol;
+        if lim > 0.0
+            && dc2 < lim * lim
+            && t.iter()
+                .all(|v| (v[0] - d.q[0]).powi(2) + (v[1] - d.q[1]).powi(2) < lim * lim)
+        {
+            // The cell lies inside this disc: nothing of it is free.
+            acc.terms += 1;
+            *mine = touching;
             return;
         }
-        let c = P2::new(
+        // The centroid inside the disc: it touches the cell; otherwise measure.
+        let near = d.rho + tol;
+        if dc2 < d.rho * d.rho || point_triangle_distance2(t, d.q) < near * near {
+            touching.push(k);
+        }
+    }
+    let m = magnitude(t);
+    let own_err = 4.0 * EPS * area + 2.0 * EPS * m * perimeter(t);
+    if touching.is_empty() {
+        acc.lower += area;
+        acc.upper += area;
+        acc.err += own_err;
+        acc.terms += 2;
+    } else if touching.len() == 1 || depth == 0 {
+        // Exact with one disc; with more, the union's area in the cell lies between the
+        // largest single disc's and the sum of all (Bonferroni).
+        let (mut sum, mut max, mut err) = (0.0, 0.0f64, own_err);
+        for &k in &touching {
+            let d = discs[k as usize];
+            let (a, e) = triangle_disc_area(t, d.q, d.rho);
+            sum += a;
+            max = max.max(a);
+            err += e;
+        }
+        acc.lower += (area - sum).max(0.0);
+        acc.upper += (area - max).max(0.0);
+        acc.err += err;
+        acc.terms += 2 + 2 * touching.len() as u64;
+    } else {
+        // The rounded midpoints tile the cell up to slivers along its edges.
+        acc.err += 4.0 * EPS * m * perimeter(t);
+        for s in sub_cells(t) {
+            cell_minus_discs(&s, discs, &touching, depth - 1, tol, rest, acc);
+        }
+    }
+    *mine = touching;
+}
+
+/// What the volume bounds of a component need about the scene and the build.
+pub struct VolumeGeometry<'a> {
+    pub ball: &'a BallModel,
+    pub object: &'a [Disc],
+    pub tol: f64,
+    /// `volume_refine`: depth of the sub-interval tree.
+    pub refine: u32,
+}
+
+impl VolumeGeometry<'_> {
+    /// Every obstacle-object pair whose collision disc may touch the triangle's enclosing disc
+    /// at some orientation of `sl`, grown by up to half the slice width times the lever.
+    fn pairs_near(&self, t: &[[f64; 2]; 3], sl: &SliceInterval) -> Vec<Pair> {
+        let c = [
             (t[0][0] + t[1][0] + t[2][0]) / 3.0,
             (t[0][1] + t[1][1] + t[2][1]) / 3.0,
-        );
-        let rho_t = t
+        ];
+        let rho_c = t
             .iter()
-            .map(|v| (v[0] - c.x).hypot(v[1] - c.y))
-            .fold(0.0, f64::max);
-        let chord = 2.0 * (self.reach / 2.0).sin();
-        if self.clearance_test(&c, |d| chord * d.x.hypot(d.y), rho_t + self.tol, true) {
-            out.lower += area;
-            out.upper += area;
-            return;
+            .map(|v| (v[0] - c[0]).powi(2) + (v[1] - c[1]).powi(2))
+            .fold(0.0, f64::max)
+            .sqrt();
+        let mid = 0.5 * (sl.lo + sl.hi);
+        let (s, co) = mid.sin_cos();
+        let w = sl.width();
+        let r_max = self.ball.max_obstacle_radius();
+        let mut out = Vec::new();
+        for d in self.object {
+            let lever = d.x.hypot(d.y);
+            // |theta - mid| <= w / 2 moves Rot(theta) Y by at most (w / 2) lever; the grown
+            // radius adds at most (w / 2) lever more.
+            let p = P2::new(c[0] + co * d.x - s * d.y, c[1] + s * d.x + co * d.y);
+            let reach = rho_c + d.r + r_max + w * lever + 4.0 * self.tol;
+            for o in self.ball.obstacles_near(&p, reach) {
+                out.push(Pair {
+                    x: [o.x, o.y],
+                    y: [d.x, d.y],
+                    r: d.r + o.r,
+                    lever,
+                });
+            }
         }
-        if self.clearance_test(&c, |_| -self.shrink, -(rho_t + self.tol), false) {
-            return;
-        }
-        if depth == 0 {
-            out.upper += area;
-            return;
-        }
-        let m = |a: [f64; 2], b: [f64; 2]| [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0];
-        let (m01, m12, m20) = (m(t[0], t[1]), m(t[1], t[2]), m(t[2], t[0]));
-        self.classify([t[0], m01, m20], depth - 1, out);
-        self.classify([m01, t[1], m12], depth - 1, out);
-        self.classify([m20, m12, t[2]], depth - 1, out);
-        self.classify([m01, m12, m20], depth - 1, out);
+        out
     }
 
-    /// Area bounds of the union of these free triangles (interior-disjoint).
-    pub fn area_bounds<'t>(&self, tris: impl Iterator<Item = &'t FreeTriangle>) -> AreaBounds {
-        let mut out = AreaBounds::default();
-        for t in tris {
-            self.classify(t.p, self.depth, &mut out);
+    /// Bounds (area x radians) on the component's free volume over one slice, for the free
+    /// triangles `tris` of the component in that slice.
+    pub fn slice_volume<'t>(
+        &self,
+        sl: &SliceInterval,
+        tris: impl Iterator<Item = &'t FreeTriangle>,
+    ) -> SliceVolume {
+        let tris: Vec<[[f64; 2]; 3]> = tris.map(|t| t.p).collect();
+        let pairs: Vec<Vec<Pair>> = tris.iter().map(|t| self.pairs_near(t, sl)).collect();
+        self.node(sl, &tris, &pairs, 0, 0)
+    }
+
+    /// Node `j` of depth `a` of the sub-interval tree of `sl`, combined with its subtree.
+    fn node(
+        &self,
+        sl: &SliceInterval,
+        tris: &[[[f64; 2]; 3]],
+        pairs: &[Vec<Pair>],
+        a: u32,
+        j: u64,
+    ) -> SliceVolume {
+        let own = self.own(sl, tris, pairs, a, j);
+        if a >= self.refine {
+            return own;
         }
-        // Round the float sums outwards.
-        AreaBounds {
-            lower: out.lower * (1.0 - 1e-12),
-            upper: out.upper * (1.0 + 1e-12),
+        let l = self.node(sl, tris, pairs, a + 1, 2 * j);
+        let r = self.node(sl, tris, pairs, a + 1, 2 * j + 1);
+        SliceVolume {
+            lower: own.lower.max(l.lower + r.lower),
+            upper: own.upper.min(r.upper + l.upper),
         }
+    }
+
+    /// The bounds of sub-interval `j` of depth `a` alone.
+    fn own(
+        &self,
+        sl: &SliceInterval,
+        tris: &[[[f64; 2]; 3]],
+        pairs: &[Vec<Pair>],
+        a: u32,
+        j: u64,
+    ) -> SliceVolume {
+        let n = (1u64 << a) as f64;
+        // Division by a power of two is exact; psi's rounding (a few units in the last place
+        // of the angle) moves a disc centre by far less than tol.
+        let width = sl.width() / n;
+        let psi = sl.lo + (j as f64 + 0.5) * width;
+        let h = 0.5 * width * (1.0 + 4.0 * EPS);
+        let (s, co) = psi.sin_cos();
+        let depth = BASE_CELL_DEPTH + CELL_DEPTH_STEP * a;
+        let mut low = Acc::default();
+        let mut up = Acc::default();
+        let mut grown = Vec::new();
+        let mut shrunk = Vec::new();
+        let mut idx: Vec<u32> = Vec::new();
+        // pool[0] serves the root cell (depth `depth`), pool[depth] the deepest.
+        let mut pool: Vec<Vec<u32>> = vec![Vec::new(); depth as usize + 1];
+        for (t, ps) in tris.iter().zip(pairs) {
+            grown.clear();
+            shrunk.clear();
+            for p in ps {
+                let q = [
+                    p.x[0] - (co * p.y[0] - s * p.y[1]),
+                    p.x[1] - (s * p.y[0] + co * p.y[1]),
+                ];
+                let shift = h * p.lever;
+                grown.push(Circle {
+                    q,
+                    rho: p.r + shift + self.tol,
+                });
+                let rs = p.r - shift - self.tol;
+                if rs > 0.0 {
+                    shrunk.push(Circle { q, rho: rs });
+                }
+            }
+            idx.clear();
+            idx.extend(0..grown.len() as u32);
+            cell_minus_discs(t, &grown, &idx, depth, self.tol, &mut pool, &mut low);
+            idx.clear();
+            idx.extend(0..shrunk.len() as u32);
+            cell_minus_discs(t, &shrunk, &idx, depth, self.tol, &mut pool, &mut up);
+        }
+        let lower = ((low.lower - low.err) * (1.0 - 2.0 * low.terms as f64 * EPS)).max(0.0);
+        let upper = (up.upper + up.err) * (1.0 + 2.0 * up.terms as f64 * EPS);
+        SliceVolume {
+            lower: lower * width * (1.0 - 2.0 * EPS),
+            upper: upper * width * (1.0 + 2.0 * EPS),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn disc_area_of_degenerate_and_disjoint_cases() {
+        let t = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]];
+        // Far away: nothing.
+        assert!(triangle_disc_area(&t, [10.0, 10.0], 1.0).0.abs() < 1e-15);
+        // A huge disc holds the whole triangle.
+        assert!((triangle_disc_area(&t, [0.2, 0.2], 100.0).0 - 0.5).abs() < 1e-12);
+        // A tiny disc inside the triangle.
+        let (a, _) = triangle_disc_area(&t, [0.25, 0.25], 0.1);
+        assert!((a - PI * 0.01).abs() < 1e-14, "{a}");
+        // A zero-area triangle.
+        let flat = [[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]];
+        assert_eq!(triangle_disc_area(&flat, [0.5, 0.0], 1.0).0, 0.0);
+    }
+
+    #[test]
+    fn disc_area_of_a_quarter_disc_and_both_orientations() {
+        // The unit disc about a right-angle vertex whose legs are longer than 1: a quarter.
+        let t = [[0.0, 0.0], [3.0, 0.0], [0.0, 3.0]];
+        let (a, _) = triangle_disc_area(&t, [0.0, 0.0], 1.0);
+        assert!((a - PI / 4.0).abs() < 1e-14, "{a}");
+        let cw = [t[0], t[2], t[1]];
+        let (b, _) = triangle_disc_area(&cw, [0.0, 0.0], 1.0);
+        assert!((a - b).abs() < 1e-15);
+    }
+
+    /// The closed form against a fine midpoint sum on a grid.
+    #[test]
+    fn disc_area_matches_quadrature() {
+        let t = [[0.3, -0.2], [2.1, 0.4], [0.9, 1.7]];
+        for (q, r) in [([1.0, 0.5], 0.8), ([2.0, 0.0], 1.0), ([0.0, 1.0], 1.2)] {
+            let (a, e) = triangle_disc_area(&t, q, r);
+            let n = 1500;
+            let (x0, y0, dx) = (0.3 - 1e-9, -0.2 - 1e-9, 1.8 / n as f64 + 1e-12);
+            let dy = 1.9 / n as f64 + 1e-12;
+            let mut sum = 0.0;
+            for i in 0..n {
+                for k in 0..n {
+                    let p = [x0 + (i as f64 + 0.5) * dx, y0 + (k as f64 + 0.5) * dy];
+                    let inside_disc = (p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) < r * r;
+                    if inside_disc && point_triangle_distance2(&t, p) == 0.0 {
+                        sum += dx * dy;
+                    }
+                }
+            }
+            assert!((a - sum).abs() < 5e-3, "{a} vs {sum}");
+            assert!(e > 0.0 && e < 1e-12);
+        }
+    }
+
+    #[test]
+    fn point_triangle_distance_cases() {
+        let t = [[0.0, 0.0], [2.0, 0.0], [0.0, 2.0]];
+        assert_eq!(point_triangle_distance2(&t, [0.5, 0.5]), 0.0);
+        assert!((point_triangle_distance2(&t, [1.0, -1.0]) - 1.0).abs() < 1e-15);
+        assert!((point_triangle_distance2(&t, [-3.0, -4.0]) - 25.0).abs() < 1e-13);
+        assert!((point_triangle_distance2(&t, [2.0, 2.0]) - 2.0).abs() < 1e-15);
+    }
+
+    /// A square of two triangles minus two overlapping discs: the bounds contain the exact
+    /// area (lens formula) and close in with depth.
+    #[test]
+    fn two_discs_bounds_contain_the_exact_area_and_converge() {
+        let sq = [
+            [[-3.0, -3.0], [3.0, -3.0], [3.0, 3.0]],
+            [[-3.0, -3.0], [3.0, 3.0], [-3.0, 3.0]],
+        ];
+        let discs = [
+            Circle {
+                q: [-0.5, 0.0],
+                rho: 1.0,
+            },
+            Circle {
+                q: [0.5, 0.0],
+                rho: 1.0,
+            },
+        ];
+        // Union of two unit discs at distance 1: 2 pi - lens, lens = 2 acos(1/2) - sqrt(3)/2.
+        let lens = 2.0 * (0.5f64).acos() - 0.75f64.sqrt();
+        let exact = 36.0 - (2.0 * PI - lens);
+        let mut last = (0.0, f64::INFINITY);
+        for depth in [0, 2, 4, 6, 8] {
+            let mut acc = Acc::default();
+            for t in &sq {
+                let mut pool = vec![Vec::new(); depth as usize + 1];
+                cell_minus_discs(t, &discs, &[0, 1], depth, 1e-12, &mut pool, &mut acc);
+            }
+            let (lo, hi) = (acc.lower - acc.err, acc.upper + acc.err);
+            assert!(lo <= exact && exact <= hi, "{depth}: {lo} {exact} {hi}");
+            assert!(lo >= last.0 - 1e-12 && hi <= last.1 + 1e-12, "{depth}");
+            last = (lo, hi);
+        }
+        assert!(last.1 - last.0 < 1e-3, "{last:?}");
     }
 }
