@@ -21,6 +21,7 @@ run paper-table1 t1
 run paper-table2 t2
 run methods methods
 run delta-completeness delta
+run volume-convergence volume
 
 for fmt in markdown latex; do
     ext=md; [ "$fmt" = latex ] && ext=tex
@@ -28,11 +29,14 @@ for fmt in markdown latex; do
     "$bin" table table2 results/t2 --format "$fmt" > "results/tables/table2.$ext"
     "$bin" table methods results/methods --format "$fmt" > "results/tables/methods.$ext"
     "$bin" table delta results/delta --format "$fmt" > "results/tables/delta.$ext"
+    "$bin" table volume results/volume --format "$fmt" > "results/tables/volume.$ext"
 done
 "$bin" plot time-eps results/t1 --out results/figures/time-eps.svg
 "$bin" plot components-eps results/t1 --out results/figures/components-eps.svg
 "$bin" plot volume-eps results/t2 --out results/figures/volume-eps.svg
 "$bin" plot delta results/delta --out results/figures/delta.svg
 "$bin" plot time-completeness results/methods --out results/figures/time-completeness.svg
+"$bin" plot volume-refine results/volume --out results/figures/volume-refine.svg
+"$bin" plot volume-time results/volume --out results/figures/volume-time.svg
 cat results/tables/table1.md
 echo "tables in results/tables, figures in results/figures"

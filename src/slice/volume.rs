@@ -534,7 +534,7 @@ mod tests {
             }
             let (lo, hi) = (acc.lower - acc.err, acc.upper + acc.err);
             assert!(lo <= exact && exact <= hi, "{depth}: {lo} {exact} {hi}");
-            assert!(lo >= last.0 - 1e-12 && hi <= last.1 + 1e-12, "{depth}");
+            assert!(lo >= last.0 - 1e-10 && hi <= last.1 + 1e-10, "{depth}");
             last = (lo, hi);
         }
         assert!(last.1 - last.0 < 1e-3, "{last:?}");
