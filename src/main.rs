@@ -144,9 +144,9 @@ enum Command {
     Run(cagebench::harness::cli::RunArgs),
     /// Merge shard result folders (their meta must agree).
     Merge(cagebench::harness::cli::MergeArgs),
-    /// Print a table (table1, table2, methods, delta) computed from a result folder's CSVs.
+    /// Print a table (table1, table2, methods, delta, volume) computed from a result folder's CSVs.
     Table(cagebench::harness::cli::TableArgs),
-    /// Draw a figure (time-eps, components-eps, volume-eps, delta, time-completeness) as SVG.
+    /// Draw a figure (time-eps, components-eps, volume-eps, delta, time-completeness, volume-refine, volume-time) as SVG.
     Plot(cagebench::harness::cli::PlotArgs),
     /// Compare two result folders; exit 1 on a regression.
     Compare(cagebench::harness::cli::CompareArgs),

@@ -2,9 +2,10 @@
 //! refinement, an independent seeded Monte-Carlo estimate, identical bounds across thread
 //! counts, and agreement with the cells baseline on the same components.
 //!
-//! Fast by default (each test well under 10 s in release). The full cross-check against the
-//! cells baseline on every scene of `scenarios/suites/methods.toml` takes about a minute and a
-//! half (the cells baseline is slow):
+//! Fast by default (each test under 10 s in release). The full cross-check against the cells
+//! baseline on every scene of `scenarios/suites/methods.toml` (slice at eps 0.30 r and 0.15 r,
+//! `volume_refine` 1 and 3) took 12 minutes on a shared 2-core machine (the cells baseline and
+//! the refined volumes are slow):
 //!
 //! ```text
 //! CAGEBENCH_LONG_VOLUME=1 cargo test --release --test volume_bounds
@@ -232,7 +233,7 @@ fn monte_carlo_volume_lies_inside_the_interval() {
             }
         }
         let boxv = (x1 - x0) * (y1 - y0) * TAU;
-        let n = 60_000;
+        let n = 200_000;
         let mut hits = 0u32;
         for _ in 0..n {
             let pose = Pose::new(
@@ -249,6 +250,10 @@ fn monte_carlo_volume_lies_inside_the_interval() {
         let est = p * boxv;
         let sd = (p * (1.0 - p) / n as f64).sqrt() * boxv;
         let v = sol.volume_bounds(id).expect("bounds");
+        eprintln!(
+            "component {id}: Monte-Carlo {est:.3} +- {sd:.3}, bounds [{:.3}, {:.3}]",
+            v.lower, v.upper
+        );
         assert!(v.upper / v.lower < 1.2, "{v:?}");
         assert!(
             v.lower - 4.0 * sd <= est && est <= v.upper + 4.0 * sd,

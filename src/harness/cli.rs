@@ -109,7 +109,7 @@ pub fn main_merge(args: &MergeArgs) -> Result<i32> {
 /// `cagebench table NAME DIR [--format markdown|latex|csv]`
 #[derive(clap::Args, Clone, Debug)]
 pub struct TableArgs {
-    /// table1, table2, methods or delta.
+    /// table1, table2, methods, delta or volume.
     pub name: String,
     /// Result folder.
     pub dir: PathBuf,
@@ -128,7 +128,7 @@ pub fn main_table(args: &TableArgs) -> Result<i32> {
 /// `cagebench plot NAME DIR --out FILE.svg`
 #[derive(clap::Args, Clone, Debug)]
 pub struct PlotArgs {
-    /// time-eps, components-eps, volume-eps, delta or time-completeness.
+    /// time-eps, components-eps, volume-eps, delta, time-completeness, volume-refine or volume-time.
     pub name: String,
     /// Result folder.
     pub dir: PathBuf,

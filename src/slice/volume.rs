@@ -34,7 +34,7 @@
 //!
 //! **Nested refinement.** `volume_refine = L` computes, per slice, every node `V` of the binary
 //! tree of sub-intervals down to depth `L` (cell depth `BASE_CELL_DEPTH + CELL_DEPTH_STEP a` at
-//! tree depth `a`) and combines bottom-up: `lower(V) = max(own, lower(V1) + lower(V2))`,
+//! tree depth `a` for the lower bound, `UPPER_DEPTH_SAVING` less for the upper bound) and combines bottom-up: `lower(V) = max(own, lower(V1) + lower(V2))`,
 //! `upper(V) = min(own, upper(V1) + upper(V2))`. Level `L + 1` only adds nodes below the leaves
 //! of level `L`, so its interval lies inside level `L`'s by construction (floats included: the
 //! same nodes are computed the same way). The cost is at most twice the finest level's.
@@ -63,6 +63,9 @@ pub const MAX_VOLUME_REFINE: u32 = 10;
 pub const BASE_CELL_DEPTH: u32 = 4;
 /// Extra cell depth per level of the sub-interval tree.
 pub const CELL_DEPTH_STEP: u32 = 1;
+/// The upper bound's cells stop this many levels earlier: its depth-limited cells are bounded
+/// by the largest single disc (tight), the lower bound's by the sum of all (loose).
+pub const UPPER_DEPTH_SAVING: u32 = 2;
 
 const EPS: f64 = f64::EPSILON;
 
@@ -429,13 +432,17 @@ impl VolumeGeometry<'_> {
             cell_minus_discs(t, &grown, &idx, depth, self.tol, &mut pool, &mut low);
             idx.clear();
             idx.extend(0..shrunk.len() as u32);
-            cell_minus_discs(t, &shrunk, &idx, depth, self.tol, &mut pool, &mut up);
+            let up_depth = depth.saturating_sub(UPPER_DEPTH_SAVING);
+            cell_minus_discs(t, &shrunk, &idx, up_depth, self.tol, &mut pool, &mut up);
         }
         let lower = ((low.lower - low.err) * (1.0 - 2.0 * low.terms as f64 * EPS)).max(0.0);
         let upper = (up.upper + up.err) * (1.0 + 2.0 * up.terms as f64 * EPS);
+        // The orientations `locate` assigns to the slice differ from `[lo, hi]` by the rounding
+        // of its ends: a few units in the last place of 2 pi, shared among the sub-intervals.
+        let slack = 8.0 * EPS * (sl.lo.abs() + sl.hi.abs() + 1.0) / n;
         SliceVolume {
-            lower: lower * width * (1.0 - 2.0 * EPS),
-            upper: upper * width * (1.0 + 2.0 * EPS),
+            lower: lower * (width - slack).max(0.0) * (1.0 - 2.0 * EPS),
+            upper: upper * (width + slack) * (1.0 + 2.0 * EPS),
         }
     }
 }
