@@ -64,9 +64,10 @@ pub enum Command {
     Run(harness::RunArgs),
     /// Merge shard result folders (their meta must agree).
     Merge(harness::MergeArgs),
-    /// Print a table (table1, table2, methods, delta) computed from a result folder's CSVs.
+    /// Print a table (table1, table2, methods, delta, volume) computed from a result folder's CSVs.
     Table(harness::TableArgs),
-    /// Draw a figure (time-eps, components-eps, volume-eps, delta, time-completeness) as SVG.
+    /// Draw a figure (time-eps, components-eps, volume-eps, delta, time-completeness,
+    /// volume-refine, volume-time) as SVG.
     Plot(harness::PlotArgs),
     /// Compare two result folders; exit 1 on a regression.
     Compare(harness::CompareArgs),
