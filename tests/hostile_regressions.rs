@@ -141,8 +141,20 @@ fn collada_files_that_once_crashed_are_refused() {
     .unwrap();
     let e = scene_err(&d.join("planar.cfg"));
     assert!(e.contains("planar_world.dae"), "{e}");
-    // 30000 nested <node> elements (a stack overflow before).
+    // A world box 1e5 wide (an abort on allocation before): refused by the cover limit.
     let world = std::fs::read_to_string(fx.join("ompl/planar_world.dae")).unwrap();
+    assert!(world.contains("<unit name=\"meter\" meter=\"1\"/>"));
+    let wide = world.replace(
+        "<unit name=\"meter\" meter=\"1\"/>",
+        "<unit meter=\"10000\"/>",
+    );
+    std::fs::write(d.join("planar_world.dae"), wide).unwrap();
+    let e = scene_err(&d.join("planar.cfg"));
+    assert!(
+        e.contains("planar.cfg") && e.contains("--limit discs"),
+        "{e}"
+    );
+    // 30000 nested <node> elements (a stack overflow before).
     let deep = world.replacen("<node", &format!("{}<node", "<node>".repeat(30000)), 1);
     let deep = deep.replacen("</node>", &format!("</node>{}", "</node>".repeat(30000)), 1);
     std::fs::write(d.join("planar_world.dae"), deep).unwrap();
