@@ -147,3 +147,44 @@ fn export_json_is_a_scene_and_txt_has_the_plain_format() {
     assert_ne!(code, 0);
     assert!(err.contains("x.svg"), "{err}");
 }
+
+#[test]
+fn provenance_is_the_binary_s_not_the_working_folder_s() {
+    // The commit is baked in at build time from this source tree (build.rs); a run from any
+    // folder (here: a temporary one that is no repository) records it.
+    let expected = Command::new("git")
+        .args(["rev-parse", "HEAD"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string());
+    let Some(expected) = expected else {
+        eprintln!("skipped: no git here");
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let suite =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/suites/smoke.toml");
+    let list = bin().arg("run").arg(&suite).arg("--list").output().unwrap();
+    let first = String::from_utf8_lossy(&list.stdout)
+        .lines()
+        .next()
+        .unwrap()
+        .to_string();
+    let out = dir.path().join("r");
+    let st = bin()
+        .current_dir(dir.path())
+        .arg("run")
+        .arg(&suite)
+        .args(["--case", &first, "--no-bar", "--out"])
+        .arg(&out)
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("meta.json")).unwrap()).unwrap();
+    assert_eq!(meta["git_commit"], expected.as_str());
+    assert!(["true", "false"].contains(&meta["git_dirty"].as_str().unwrap()));
+    assert_eq!(meta["limits"]["discs"], 5e6);
+}
