@@ -2,7 +2,7 @@
 # Runs every command of README.md's shell blocks that is quick enough for CI, as written
 # (`cargo run --release -- ARGS` through the built binary), from a clean copy of the tracked
 # files, and fails on the first that exits non-zero. Skipped, and listed: the test commands,
-# scripts/, cargo bench, sbatch and anything marked `# slow` in the README. A line whose
+# scripts/, cargo bench, the Slurm lines and anything marked `# slow` in the README. A line whose
 # comment says `expect exit N` must exit with N.
 # Usage: scripts/readme-check.sh [--all]   (--all runs the slow ones too)
 set -euo pipefail
@@ -25,6 +25,7 @@ while IFS= read -r line; do
     cmd="${line%%#*}"                     # drop the trailing comment
     cmd="$(echo "$cmd" | sed 's/[[:space:]]*$//')"
     if [[ "$line" == *"# slow"* && "$all" != "--all" ]] \
+        || [[ "$line" == *"needs the Slurm"* ]] \
         || [[ "$cmd" == "cargo test"* || "$cmd" == scripts/* || "$cmd" == sbatch* \
         || "$cmd" == "cargo bench"* || "$cmd" == "cargo install"* || "$cmd" == *CAGEBENCH_LONG* ]]; then
         echo "skip: $cmd"; skipped=$((skipped + 1)); continue
