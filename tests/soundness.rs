@@ -11,7 +11,10 @@
 //!   free cells are wrong (band pruning's holes, outside a slice's hull, MIXED cells), and are
 //!   never counted in `components_found`; the score counts a certificate on one as a violation;
 //! - tolerances that cover the rounding of coordinates far from the origin (1e6, 1e9);
-//! - unequal radii, one slice, two slices, an object of one disc.
+//! - unequal radii, one slice, two slices, an object of one disc;
+//! - the certificate functions at their own thresholds (issue 13's surviving mutants): the
+//!   cells FREE label on the polygons, the McCarthy cover test at an uncovered power centre
+//!   (every scale, far from the origin), and hole removal keeping small free pockets.
 
 use cagebench::collision::BallModel;
 use cagebench::families::{build_family, load_scene, slot_escape_path};
@@ -1011,6 +1014,190 @@ fn skipped_joins_and_hull_shortcuts_hold_at_sampled_points() {
                 inside_open_hull_fast(&t, &h, &Some(core)),
                 t.iter().all(|&v| inside(v)),
                 "{n}: {t:?}"
+            );
+        }
+    }
+}
+
+/// A square room of four polygon walls (thickness 1) with a door in the right wall, and a
+/// rectangular object 3 x 1; disc covers of radius 0.4 for the ball model.
+fn polygon_room() -> Scene {
+    let (w, t, half) = (5.0, 1.0, 0.5);
+    let walls = [
+        [[-w - t, -w - t], [w + t, -w - t], [w + t, -w], [-w - t, -w]],
+        [[-w - t, w], [w + t, w], [w + t, w + t], [-w - t, w + t]],
+        [[-w - t, -w], [-w, -w], [-w, w], [-w - t, w]],
+        [[w, -w], [w + t, -w], [w + t, -half], [w, -half]],
+    ];
+    let poly = |p: &[[f64; 2]]| {
+        let items: Vec<String> = p.iter().map(|v| format!("[{}, {}]", v[0], v[1])).collect();
+        format!("[{}]", items.join(", "))
+    };
+    let mut text = format!(
+        "name = \"polygon-room\"\nbounds = [{0}, {0}, {1}, {1}]\n[cover]\nobstacle_radius = 0.4\n\
+         object_radius = 0.4\n",
+        -w - t,
+        w + t
+    );
+    for p in &walls {
+        text += &format!("[[obstacle]]\npolygon = {}\n", poly(p));
+    }
+    text += &format!(
+        "[[obstacle]]\npolygon = {}\n",
+        poly(&[[w, half], [w + t, half], [w + t, w], [w, w]])
+    );
+    text += &format!(
+        "[object]\npolygon = {}\n",
+        poly(&[[-1.5, -0.5], [1.5, -0.5], [1.5, 0.5], [-1.5, 0.5]])
+    );
+    cagebench::scene::parse_scene_toml(&text, "polygon-room.toml").expect("room parses")
+}
+
+#[test]
+fn cells_polygon_free_labels_hold_at_sampled_configurations() {
+    use cagebench::baselines::cells::{CellMethod, Label};
+    use cagebench::collision::PolygonModel;
+    // With `geometry=polygons` FREE is decided on the real polygons with the motion bound
+    // `D = |h_xy| + 2 sin(h_theta / 2) diam`: every FREE leaf is free for the polygons at
+    // sampled configurations of its closed box (its 8 corners and 2 inner points).
+    let scene = polygon_room();
+    let poly = PolygonModel::new(&scene);
+    let sol = CellMethod::default()
+        .prepare_cells(
+            &scene,
+            &params(&[("min_cell", "0.25"), ("geometry", "polygons")]),
+        )
+        .unwrap()
+        .build_cells(1)
+        .unwrap();
+    let f = &sol.sub.frame;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(23);
+    let mut free = 0;
+    for (i, leaf) in sol.sub.leaves.iter().enumerate() {
+        if leaf.label != Label::Free {
+            continue;
+        }
+        let lo = [0, 1, 2].map(|a| f.coord(a, leaf.b.lo[a]));
+        let hi = [0, 1, 2].map(|a| f.coord(a, leaf.b.hi[a]));
+        for s in 0..10 {
+            let q: [f64; 3] = if s < 8 {
+                [0, 1, 2].map(|a| if s >> a & 1 == 1 { hi[a] } else { lo[a] })
+            } else {
+                [0, 1, 2].map(|a| rng.random_range(lo[a]..=hi[a]))
+            };
+            let d = poly.signed_distance(&Pose::new(q[0], q[1], q[2]));
+            assert!(
+                d > 0.0,
+                "FREE leaf {i} has a configuration {q:?} at polygon distance {d}"
+            );
+            free += 1;
+        }
+    }
+    assert!(free > 2000, "{free}");
+}
+
+#[test]
+fn mccarthy_coverage_refuses_an_uncovered_power_centre_at_every_scale() {
+    use cagebench::baselines::mccarthy::coverage::simplex_covered;
+    // Balls about the vertices of a triangle or tetrahedron with one common power `delta` at
+    // a point p inside it (`r_i^2 = |p - x_i|^2 - delta`): p is the power centre, the maximum
+    // of `min_i pow_i` over the simplex. With delta > 0 p lies in no ball, so the simplex is
+    // not covered; with delta < 0 every covered claim is checked at sampled points. The same
+    // shapes at scales 1e-3, 1 and 1e3 and far from the origin.
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(41);
+    let (mut uncovered, mut claims) = (0, 0);
+    for case in 0..3000 {
+        let scale = [1e-3, 1.0, 1e3][case % 3];
+        let offset = if case % 7 == 0 { 1e4 * scale } else { 0.0 };
+        let k = 3 + (case / 3) % 2;
+        let xs: Vec<[f64; 3]> = (0..k)
+            .map(|_| [0, 1, 2].map(|_| offset + scale * rng.random_range(0.0..1.0)))
+            .collect();
+        let mut d2: f64 = 0.0;
+        for i in 0..k {
+            for j in 0..i {
+                d2 = d2.max((0..3).map(|a| (xs[i][a] - xs[j][a]).powi(2)).sum::<f64>());
+            }
+        }
+        let mut w: Vec<f64> = (0..k).map(|_| rng.random_range(0.15..1.0)).collect();
+        let sum: f64 = w.iter().sum();
+        w.iter_mut().for_each(|x| *x /= sum);
+        let p = [0, 1, 2].map(|a| (0..k).map(|i| w[i] * xs[i][a]).sum::<f64>());
+        let dist2 = |q: &[f64; 3], x: &[f64; 3]| (0..3).map(|a| (q[a] - x[a]).powi(2)).sum::<f64>();
+        let delta = if case % 2 == 0 { 1e-3 } else { -2e-2 } * d2;
+        let r2: Vec<f64> = xs.iter().map(|x| dist2(&p, x) - delta).collect();
+        if r2.iter().any(|&r| r <= 0.0) {
+            continue;
+        }
+        let rs: Vec<f64> = r2.iter().map(|r| r.sqrt()).collect();
+        let in_ball = |q: &[f64; 3]| (0..k).any(|i| dist2(q, &xs[i]) < rs[i] * rs[i]);
+        if delta > 0.0 {
+            uncovered += 1;
+            assert!(!in_ball(&p), "case {case}: the power centre is in a ball");
+            assert!(
+                !simplex_covered(&xs, &rs),
+                "case {case}: {xs:?} (radii {rs:?}) called covered, {p:?} is in no ball"
+            );
+        } else if simplex_covered(&xs, &rs) {
+            claims += 1;
+            for _ in 0..100 {
+                let mut v: Vec<f64> = (0..k)
+                    .map(|_| -rng.random::<f64>().max(1e-300).ln())
+                    .collect();
+                let s: f64 = v.iter().sum();
+                v.iter_mut().for_each(|x| *x /= s);
+                let q = [0, 1, 2].map(|a| (0..k).map(|i| v[i] * xs[i][a]).sum::<f64>());
+                assert!(
+                    in_ball(&q),
+                    "case {case}: {q:?} of {xs:?} ({rs:?}) in no ball"
+                );
+            }
+        }
+    }
+    assert!(uncovered > 1000 && claims > 100, "{uncovered} {claims}");
+}
+
+#[test]
+fn small_free_pockets_survive_hole_removal() {
+    use cagebench::method::Solution;
+    // Twenty caging pockets, each an acute triangle of equal obstacle discs (collision radius
+    // 0.97, circumradius 1, so a free disc of radius about 0.03 about the circumcentre), turned
+    // by seeded angles: boundary pruning keeps every disc and hole removal must keep every
+    // pocket (its witness is free). The checker proves every removed triangle against the full
+    // collision discs, and a pose at a pocket's centre is free, never `collision`.
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(29);
+    let mut obstacles = Vec::new();
+    let mut centres = Vec::new();
+    for i in 0..5 {
+        for j in 0..4 {
+            let (cx, cy) = (10.0 * i as f64, 10.0 * j as f64);
+            let turn = rng.random_range(0.0..TAU);
+            // Arcs of 130, 130 and 100 degrees (angles 65, 65, 50), each moved a little.
+            let mut a = turn;
+            for arc in [130.0f64, 130.0, 100.0] {
+                obstacles.push(Disc::new(cx + a.cos(), cy + a.sin(), 0.5));
+                a += (arc + rng.random_range(-3.0..3.0)).to_radians();
+            }
+            centres.push(Pose::new(cx, cy, 0.0));
+        }
+    }
+    let scene = disc_scene(
+        "pockets",
+        obstacles,
+        vec![Disc::new(0.0, 0.0, 0.47)],
+        &centres,
+    );
+    let sol = build_slice_solution(&scene, &params(&[("slices", "2")]), 1).unwrap();
+    let problems: Vec<String> = (0..sol.slice_count())
+        .flat_map(|k| check::check_holes(&sol, k))
+        .collect();
+    assert_no_problems("pockets", &problems);
+    for (n, c) in centres.iter().enumerate() {
+        for theta in [0.5, 4.0] {
+            let pose = Pose::new(c.x, c.y, theta);
+            assert!(
+                !matches!(sol.locate(&pose), Location::Collision),
+                "pocket {n}: the free pose {pose:?} answers collision"
             );
         }
     }

@@ -201,6 +201,13 @@ fn solve(mat: &[[f64; 3]; 3], g0: &[f64; 3], m: usize, min_det: f64) -> Option<[
 
 #[cfg(test)]
 mod tests {
+    //! `163:9 delete match arm 1 in solve` (issue 13) only costs tightness: every edge system
+    //! becomes unsolvable, so the test returns `false` unless each ball pair is either of
+    //! one strict sign on the edge or flat (within `eta / 8`) on it. Then with `j` the lowest
+    //! power at one end, `pow_j - eta / 8 <= f <= pow_j` on the whole edge and `pow_j` is convex,
+    //! so `f < -eta + eta / 8` on every edge (the vertices have `f < -eta`), and the triangle
+    //! and tetrahedron candidates are tested as before: no uncovered simplex is called
+    //! covered. The soundness suite catches it anyway, by its count of covered claims.
     use super::*;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;

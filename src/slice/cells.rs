@@ -675,6 +675,24 @@ impl Built {
 
 #[cfg(test)]
 mod tests {
+    //! Mutants of `Built::void_holes` that survive the soundness suite and cannot remove a
+    //! free point (issue 13; the soundness suite kills `469:69`, the area `o`):
+    //!
+    //! - `490:74 replace * with / in Built::void_holes` (`clear` tests `|p - w|^2 > 1` instead
+    //!   of `lim^2`). With `lim <= 1` it only rejects witnesses (more components kept; the
+    //!   `maybe_free` removal does not use `clear`). With `lim > 1` it also accepts circumcentres
+    //!   that passed the filter `R^2 > lim^2 (1 - 1e-9)`: if `R > rad`, `w` is outside the
+    //!   three discs and, by the empty circumcircle, outside every kept disc, a valid witness
+    //!   (`lim`'s `tol` is a margin); `R <= rad` needs `tol < 5e-10 lim`, and then the acute
+    //!   triangle's edges are shorter than `2 rad`: an unblocked one is doubtful
+    //!   (`blocked_loose != blocked`, kept), and with all blocked the triangle is its own
+    //!   component, inside its closed discs, `w` (on them at most) in the collision set.
+    //! - `512:49 replace <= with > in Built::void_holes` (drops the cover-at-`LOOSE` check).
+    //!   A triangle reaching it has certain edges. With one unblocked edge (`>= 2 rad + 4 tol`)
+    //!   its discs have no common point; with none, it is its own component and its witness
+    //!   says `R > rad + tol`: neither is in the alpha complex, so the free cells still
+    //!   contain it and each component still holds one complement component; the check is a
+    //!   margin only.
     use super::*;
 
     /// Found by the soundness suite (issue 13, offset 1e9): the obtuse cover test computed its
