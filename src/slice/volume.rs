@@ -213,6 +213,20 @@ struct Acc {
     terms: u64,
 }
 
+/// The triangle's centroid and the radius of the disc about it that holds the triangle.
+fn enclosing_disc(t: &[[f64; 2]; 3]) -> ([f64; 2], f64) {
+    let c = [
+        (t[0][0] + t[1][0] + t[2][0]) / 3.0,
+        (t[0][1] + t[1][1] + t[2][1]) / 3.0,
+    ];
+    let rho = t
+        .iter()
+        .map(|v| (v[0] - c[0]).powi(2) + (v[1] - c[1]).powi(2))
+        .fold(0.0, f64::max)
+        .sqrt();
+    (c, rho)
+}
+
 fn sub_cells(t: &[[f64; 2]; 3]) -> [[[f64; 2]; 3]; 4] {
     let m = |a: [f64; 2], b: [f64; 2]| [(a[0] + b[0]) * 0.5, (a[1] + b[1]) * 0.5];
     let (m01, m12, m20) = (m(t[0], t[1]), m(t[1], t[2]), m(t[2], t[0]));
@@ -239,15 +253,7 @@ fn cell_minus_discs(
     if area == 0.0 {
         return;
     }
-    let c = [
-        (t[0][0] + t[1][0] + t[2][0]) / 3.0,
-        (t[0][1] + t[1][1] + t[2][1]) / 3.0,
-    ];
-    let rho_c = t
-        .iter()
-        .map(|v| (v[0] - c[0]).powi(2) + (v[1] - c[1]).powi(2))
-        .fold(0.0, f64::max)
-        .sqrt();
+    let (c, rho_c) = enclosing_disc(t);
     let (mine, rest) = pool.split_first_mut().expect("a scratch list per depth");
     let mut touching = std::mem::take(mine);
     touching.clear();
@@ -320,15 +326,7 @@ impl VolumeGeometry<'_> {
     /// Every obstacle-object pair whose collision disc may touch the triangle's enclosing disc
     /// at some orientation of `sl`, grown by up to half the slice width times the lever.
     fn pairs_near(&self, t: &[[f64; 2]; 3], sl: &SliceInterval) -> Vec<Pair> {
-        let c = [
-            (t[0][0] + t[1][0] + t[2][0]) / 3.0,
-            (t[0][1] + t[1][1] + t[2][1]) / 3.0,
-        ];
-        let rho_c = t
-            .iter()
-            .map(|v| (v[0] - c[0]).powi(2) + (v[1] - c[1]).powi(2))
-            .fold(0.0, f64::max)
-            .sqrt();
+        let (c, rho_c) = enclosing_disc(t);
         let mid = 0.5 * (sl.lo + sl.hi);
         let (s, co) = mid.sin_cos();
         let w = sl.width();
