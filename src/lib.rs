@@ -18,6 +18,7 @@ pub mod harness;
 pub mod interop;
 pub mod limits;
 pub mod method;
+pub mod passages;
 pub mod render;
 pub mod scene;
 pub mod slice;
