@@ -10,8 +10,8 @@ use spade::{DelaunayTriangulation, HasPosition, Point2, Triangulation};
 /// A collision-disc centre with its radius, as stored in the triangulation.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct SliceVertex {
-    pos: Point2<f64>,
-    rad: f64,
+    pub(crate) pos: Point2<f64>,
+    pub(crate) rad: f64,
 }
 
 impl HasPosition for SliceVertex {

@@ -257,6 +257,78 @@ pub fn overlap_covered(t: &FreeTriangle, u: &FreeTriangle) -> bool {
         && poly.len() >= 3
 }
 
+/// The delta-filtration's threshold of a join (`filtration.rs`): `None` when the two
+/// overlapping free triangles need no join at all ([`overlap_covered`] at delta = 0);
+/// otherwise a delta, at most `cap`, above which their common part is certainly covered by
+/// their six collision discs grown by delta, so the join can end there (rounded up: a join
+/// kept longer only over-connects). A contact (segment or point) is bisected with
+/// [`segment_covered`] (the kept end is one where the cover was proved); an overlap with area
+/// takes the exact threshold of its clipped part lying in one grown disc.
+pub(crate) fn join_threshold(t: &FreeTriangle, u: &FreeTriangle, cap: f64) -> Option<f64> {
+    // At delta = 0 this is exactly `overlap_covered` (kept in step with it), then the
+    // threshold.
+    let margin = join_margin(t, &u.p);
+    let discs = shrunk_discs(t, Some(u), margin);
+    let grow = |x: &FreeTriangle, d: f64| FreeTriangle {
+        rad: x.rad.map(|r| r + d),
+        ..*x
+    };
+    if let Some((a, b)) = contact_part(&t.p, &u.p) {
+        if segment_covered(a, b, &discs) {
+            return None;
+        }
+        let covered =
+            |d: f64| segment_covered(a, b, &shrunk_discs(&grow(t, d), Some(&grow(u, d)), margin));
+        if !covered(cap) {
+            return Some(cap);
+        }
+        let (mut lo, mut hi) = (0.0, cap);
+        for _ in 0..JOIN_BISECT_STEPS {
+            let mid = 0.5 * (lo + hi);
+            if covered(mid) {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        return Some(hi);
+    }
+    let poly = clip(&t.p, &u.p);
+    if poly.is_empty() {
+        return Some(cap);
+    }
+    if discs
+        .iter()
+        .any(|d| poly.iter().all(|&v| in_open_disc(v, d)))
+    {
+        return None;
+    }
+    let mut budget = JOIN_PIECES;
+    if poly.len() >= 3
+        && (1..poly.len() - 1)
+            .all(|i| triangle_in_discs([poly[0], poly[i], poly[i + 1]], &discs, &mut budget))
+    {
+        return None;
+    }
+    let mut th = cap;
+    for (c, r) in (0..3)
+        .map(|k| (t.p[k], t.rad[k]))
+        .chain((0..3).map(|k| (u.p[k], u.rad[k])))
+    {
+        let far2 = poly
+            .iter()
+            .map(|v| (v[0] - c[0]).powi(2) + (v[1] - c[1]).powi(2))
+            .fold(0.0, f64::max);
+        let far = far2.sqrt();
+        // Inside the open disc of radius r + d - margin iff d > far - r + margin.
+        th = th.min(far - r + margin + 16.0 * f64::EPSILON * (far + r + margin));
+    }
+    Some(th.max(0.0))
+}
+
+/// Bisection steps of a contact's join threshold.
+const JOIN_BISECT_STEPS: usize = 16;
+
 /// Whether a free triangle of one slice that is not inside the other slice's open hull needs
 /// no join with infinity: it lies in the closed hull, touching the boundary only at its own
 /// vertices (each inside its own collision disc) or along its own edges, each covered by its

@@ -10,6 +10,7 @@
 pub mod boundary;
 pub mod cells;
 pub mod check;
+pub mod filtration;
 pub mod graph;
 pub mod partition;
 pub mod prune;
@@ -441,6 +442,24 @@ impl SlicePrepared {
 
     /// The timed build, returning the concrete solution.
     pub fn build_solution(self, threads: usize) -> Result<SliceSolution> {
+        Ok(self.build_inner(threads, false)?.0)
+    }
+
+    /// The build with its delta-filtration (narrow passages, see `filtration.rs`): the same
+    /// solution, and the thresholds that answer every pair's width bound.
+    pub fn build_with_filtration(
+        self,
+        threads: usize,
+    ) -> Result<(SliceSolution, filtration::Filtration)> {
+        let (sol, f) = self.build_inner(threads, true)?;
+        Ok((sol, f.unwrap_or_default()))
+    }
+
+    fn build_inner(
+        self,
+        threads: usize,
+        with_filtration: bool,
+    ) -> Result<(SliceSolution, Option<filtration::Filtration>)> {
         let pool = crate::method::thread_pool(threads, "slice")?;
         let st = &self.settings;
         let tol = st.tol;
@@ -450,22 +469,38 @@ impl SlicePrepared {
         let pruner = Pruner::new(st, obstacles, object);
         let grid_ms = tg.elapsed().as_secs_f64() * 1e3;
         let t0 = Instant::now();
-        let built: Vec<Result<SliceFree>> = pool.install(|| {
+        let filt_ns = std::sync::atomic::AtomicU64::new(0);
+        type Slice = (SliceFree, Option<filtration::SliceFiltration>);
+        let built: Vec<Result<Slice>> = pool.install(|| {
             st.partition
                 .slices
                 .par_iter()
                 .map(|sl| {
                     let b = pruner.build_cells(obstacles, object, sl.phi, shrink, tol)?;
+                    let f = with_filtration.then(|| {
+                        let t = Instant::now();
+                        let f = filtration::slice_filtration(&b, tol);
+                        filt_ns.fetch_add(
+                            t.elapsed().as_nanos() as u64,
+                            std::sync::atomic::Ordering::Relaxed,
+                        );
+                        f
+                    });
                     let mut free = b.free();
                     free.hull_core = graph::hull_core(&free.hull);
                     for t in free.triangles.iter_mut() {
                         *t = graph::ccw(*t);
                     }
-                    Ok(free)
+                    Ok((free, f))
                 })
                 .collect()
         });
-        let slices = built.into_iter().collect::<Result<Vec<SliceFree>>>()?;
+        let (slices, slice_filt): (Vec<SliceFree>, Vec<Option<filtration::SliceFiltration>>) =
+            built
+                .into_iter()
+                .collect::<Result<Vec<Slice>>>()?
+                .into_iter()
+                .unzip();
         // Each slice's R-tree of free triangles is built when first queried.
         let trees: Vec<OnceLock<_>> = slices.iter().map(|_| OnceLock::new()).collect();
         let slices_ms = t0.elapsed().as_secs_f64() * 1e3;
@@ -534,27 +569,52 @@ impl SlicePrepared {
         }
         let infinity = global[inf];
         let graph_ms = t1.elapsed().as_secs_f64() * 1e3;
+        let filt = if with_filtration {
+            let t2 = Instant::now();
+            let sf: Vec<filtration::SliceFiltration> = slice_filt
+                .into_iter()
+                .map(|f| f.unwrap_or_default())
+                .collect();
+            let joins: Vec<Vec<filtration::PairJoin>> = pool.install(|| {
+                pairs
+                    .par_iter()
+                    .map(|&(k, l)| {
+                        filtration::pair_joins(&slices[k], &sf[k], &slices[l], &sf[l], &trees[l])
+                    })
+                    .collect()
+            });
+            let mut f = filtration::Filtration::assemble(sf, &slices, &pairs, joins);
+            let slice_part = filt_ns.load(std::sync::atomic::Ordering::Relaxed) as f64 * 1e-6
+                / threads.max(1) as f64;
+            f.extra_ms = t2.elapsed().as_secs_f64() * 1e3 + slice_part;
+            Some(f)
+        } else {
+            None
+        };
 
-        Ok(SliceSolution {
-            partition: st.partition.clone(),
-            slices,
-            trees,
-            offsets,
-            global,
-            n_components,
-            infinity,
-            obstacles: self.obstacles,
-            object: self.object,
-            tol,
-            volume_refine: st.volume_refine,
-            timings: vec![
-                ("prune_grid".into(), grid_ms),
-                ("slices".into(), slices_ms),
-                ("graph".into(), graph_ms),
-            ],
-            ball: OnceLock::new(),
-            pruner,
-        })
+        Ok((
+            SliceSolution {
+                partition: st.partition.clone(),
+                slices,
+                trees,
+                offsets,
+                global,
+                n_components,
+                infinity,
+                obstacles: self.obstacles,
+                object: self.object,
+                tol,
+                volume_refine: st.volume_refine,
+                timings: vec![
+                    ("prune_grid".into(), grid_ms),
+                    ("slices".into(), slices_ms),
+                    ("graph".into(), graph_ms),
+                ],
+                ball: OnceLock::new(),
+                pruner,
+            },
+            filt,
+        ))
     }
 }
 
