@@ -53,7 +53,8 @@ pub struct PairWidth {
     /// Largest delta with a checked witness path for the object grown by delta; `None` when
     /// unknown (no witness within the budget).
     pub width_lower: Option<f64>,
-    /// Certified upper bound on the width (`None` unless `status` is `interval`).
+    /// Certified upper bound on the width: 0 when `status` is `disconnected` (no passage at
+    /// all), `None` in collision.
     pub width_upper: Option<f64>,
     /// "filtration" (one slice build) or "bisection" (repeated builds).
     pub upper_source: String,
@@ -83,6 +84,11 @@ pub struct PassageOptions {
     pub max_witnesses: usize,
     /// Seconds per witness search.
     pub witness_time: f64,
+    /// The geometry the lower bound's witnesses are checked against: the ball model (the
+    /// default; the interval then holds the ball model's width, and the upper bound also
+    /// bounds the polygons' width, which is at most the ball model's) or the polygons (the
+    /// lower bound then holds for the real geometry too).
+    pub lower_geometry: crate::truth::Geometry,
     /// Slice method only: use bisection by rebuilds instead of the one-build filtration.
     pub force_bisection: bool,
     pub threads: usize,
@@ -100,6 +106,7 @@ impl Default for PassageOptions {
             max_builds: 24,
             max_witnesses: 12,
             witness_time: 2.0,
+            lower_geometry: crate::truth::Geometry::Ball,
             force_bisection: false,
             threads: 1,
             seed: 1,
