@@ -16,6 +16,12 @@
 //!
 //! Both certificates are biased against being granted by `tol`.
 //!
+//! With `grow = delta` the object is offset by delta: the ball model's object discs are
+//! `r_i + delta` (so `s` is the grown ball model's), and the polygon separation loses delta
+//! before the FREE test. The motion bounds keep the given object's `rho` and `diam`: the
+//! separation of the offset object is the given object's separation minus delta, and the
+//! latter changes by no more than the given object's points move.
+//!
 //! The ball-model distance is a *bounded* query ([`BoundedBallQuery`]) on an R-tree of the
 //! same obstacle discs as [`BallModel`]: only `|s| <= cutoff` needs the exact value, so each
 //! object disc asks for the obstacle centres within `cutoff + r_i + R_max` (rstar's
@@ -106,6 +112,9 @@ pub struct Labeller {
     /// Largest distance of any object point from G (for the polygon FREE test).
     pub diam: f64,
     pub tol: f64,
+    /// The object is grown by this much: the polygon separation loses it before the FREE
+    /// test (the ball model's discs are grown already).
+    pub grow: f64,
 }
 
 impl Labeller {
@@ -135,7 +144,7 @@ impl Labeller {
             Bounded::AtMost(_) => Label::Mixed,
             Bounded::Above => match &self.polygons {
                 None => Label::Free,
-                Some(p) if p.signed_distance(&c) > d_free + self.tol => Label::Free,
+                Some(p) if p.signed_distance(&c) - self.grow > d_free + self.tol => Label::Free,
                 Some(_) => Label::Mixed,
             },
         }

@@ -73,6 +73,8 @@ pub struct CellParameters {
     pub free_geometry: CellGeometry,
     /// Certificate margin (a length).
     pub tolerance: f64,
+    /// The object is grown by this much (see the `grow` parameter).
+    pub grow: f64,
 }
 
 impl Method for CellMethod {
@@ -110,6 +112,11 @@ impl Method for CellMethod {
                 doc:
                     "certificate margin, a length (default: the scene's tolerance, 1e-9 x (bounds \
                       diagonal + 1e-5 x largest coordinate magnitude)); FULL and FREE need the distance to beat the cell's motion bound by it",
+            },
+            ParamSpec {
+                key: "grow",
+                default: Some(ParamValue::Float(0.0)),
+                doc: "grow the object by DELTA >= 0: every certificate then holds for the object                       offset by DELTA (ball model: discs r_i + DELTA; polygons: the polygon                       separation minus DELTA decides FREE; the box grows by DELTA more); the                       motion bounds and min_cell keep the object as given",
             },
         ]
     }
@@ -155,6 +162,11 @@ impl CellMethod {
         let tolerance = reader
             .positive_f64("tolerance")?
             .unwrap_or(scene.tolerance());
+        let grow = match reader.f64("grow")? {
+            Some(g) if g < 0.0 => return Err(reader.reject("grow", g, "must be >= 0")),
+            Some(g) => g,
+            None => 0.0,
+        };
         let refuse = |reason: String| Error::Refused {
             method: self.name().to_string(),
             scene: scene.name.clone(),
@@ -176,8 +188,8 @@ impl CellMethod {
         } else {
             CellGeometry::Ball
         };
-        // The box holds every obstacle, grown by the object's radius: outside it the object
-        // touches nothing, so the outside is free (and connected).
+        // The box holds every obstacle, grown by the (grown) object's radius: outside it the
+        // object touches nothing, so the outside is free (and connected).
         let mut b: Bounds = scene.bounds;
         let ob = scene.obstacles.bounds();
         for d in &scene.obstacles.discs {
@@ -190,21 +202,31 @@ impl CellMethod {
         if b.is_empty() {
             return Err(refuse("the scene's bounds are empty".to_string()));
         }
-        let b = b.grown(radius + tolerance);
+        let b = b.grown(radius + grow + tolerance);
         let params = CellParameters {
             min_cell,
             max_cells,
             geometry,
             free_geometry,
             tolerance,
+            grow,
         };
-        let ball = BallModel::new(scene);
+        // The ball model of the grown object: its signed distance is the grown object's.
+        // Motion bounds (`rho`, `diam`) stay those of the object as given: the grown object at
+        // a pose is the given one offset by `grow`, so its separation at a nearby pose is the
+        // given object's separation there minus `grow`, and that moves no more than the given
+        // object's points do.
+        let ball = BallModel::from_discs(
+            scene.obstacles.discs.clone(),
+            scene.object.grown_discs(grow),
+        );
         let labeller = Labeller {
             ball: BoundedBallQuery::new(&ball),
             rho_ball: scene.object.rho(),
             polygons: (free_geometry == CellGeometry::Polygons).then(|| PolygonModel::new(scene)),
             diam: radius,
             tol: tolerance,
+            grow,
         };
         Ok(PreparedCells {
             scene_name: scene.name.clone(),
@@ -244,6 +266,7 @@ impl Prepared for PreparedCells {
             ParamValue::Str(p.free_geometry.name().into()),
         );
         out.insert("tolerance".into(), ParamValue::Float(p.tolerance));
+        out.insert("grow".into(), ParamValue::Float(p.grow));
         out.insert("rho".into(), ParamValue::Float(self.labeller.rho_ball));
         out.insert("object_radius".into(), ParamValue::Float(self.radius));
         out

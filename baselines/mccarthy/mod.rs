@@ -74,6 +74,8 @@ pub struct McCarthySettings {
     pub footprint: Bounds,
     /// Thickness of the seam copy layers (lifted units).
     pub seam_margin: f64,
+    /// Every object disc grown by this much (`r_i + grow`; see the `grow` parameter).
+    pub grow: f64,
 }
 
 /// Prepared on one scene.
@@ -116,6 +118,11 @@ impl McCarthyMethod {
                 default: Some(ParamValue::Float(DEFAULT_TOLERANCE)),
                 doc: "relative tolerance; the absolute one (tolerance x scene scale: bounds diagonal + 1e-5 x largest coordinate magnitude) is taken off every collision radius and added to every overlap test",
             },
+            ParamSpec {
+                key: "grow",
+                default: Some(ParamValue::Float(0.0)),
+                doc: "grow every object disc by DELTA >= 0 (r_i + DELTA): certificates then hold for the object offset by DELTA; penetration depths and the query collision test use the grown discs, the footprint grows by DELTA more, the lifting factor rho_lift stays that of the object as given",
+            },
         ]
     }
 
@@ -157,6 +164,11 @@ impl McCarthyMethod {
             _ => Depth::Union,
         };
         let tolerance = rd.positive_f64("tolerance")?.unwrap_or(DEFAULT_TOLERANCE);
+        let grow = match rd.f64("grow")? {
+            Some(g) if g < 0.0 => return Err(rd.reject("grow", g, "must be >= 0")),
+            Some(g) => g,
+            None => 0.0,
+        };
         let object = &scene.object;
         if object.discs.is_empty() {
             return Err(refuse("the object has no discs".into()));
@@ -180,8 +192,9 @@ impl McCarthyMethod {
                 "obstacle disc {j} = {d:?} is not a finite disc of positive radius"
             )));
         }
-        // The ball model's obstacles only: outside their box grown by `diam` every pose is free
-        // and joined to infinity (the outside of a rectangle is connected and unbounded).
+        // The ball model's obstacles only: outside their box grown by `diam` (+ `grow`: the
+        // grown object reaches that much farther) every pose is free and joined to infinity
+        // (the outside of a rectangle is connected and unbounded).
         let mut b = Bounds::empty();
         for d in &scene.obstacles.discs {
             b.include_disc(d);
@@ -194,7 +207,7 @@ impl McCarthyMethod {
         }
         let diam = object.diam();
         let tol = tolerance * scene.scale();
-        let footprint = b.grown(diam * (1.0 + 1e-6) + tol);
+        let footprint = b.grown((diam + grow) * (1.0 + 1e-6) + tol);
         let rho = object.rho();
         let rho_lift = if rho > 1e-6 * diam { rho } else { 0.1 * diam };
         let period = TAU * rho_lift;
@@ -212,6 +225,7 @@ impl McCarthyMethod {
             rho_lift,
             footprint,
             seam_margin,
+            grow,
         })
     }
 }
@@ -245,14 +259,18 @@ fn ms(t: Instant) -> f64 {
 impl McCarthyPrepared {
     pub fn new(scene: &Scene, given: &BTreeMap<String, String>) -> Result<McCarthyPrepared> {
         let settings = McCarthyMethod::settings(scene, given)?;
+        // The grown object's discs: a certified penetration of them keeps the grown object in
+        // collision under any motion moving each disc centre less than it, and the centres
+        // move no more than with `rho` of the object as given (the lifting factor).
+        let object = scene.object.grown_discs(settings.grow);
         Ok(McCarthyPrepared {
             pen: Penetration::new(
                 &scene.obstacles.discs,
-                &scene.object.discs,
+                &object,
                 settings.depth,
                 settings.tol,
             ),
-            ball: BallModel::new(scene),
+            ball: BallModel::from_discs(scene.obstacles.discs.clone(), object),
             settings,
         })
     }
@@ -379,6 +397,7 @@ impl Prepared for McCarthyPrepared {
         p.insert("tol".into(), ParamValue::Float(s.tol));
         p.insert("rho_lift".into(), ParamValue::Float(s.rho_lift));
         p.insert("seam_margin".into(), ParamValue::Float(s.seam_margin));
+        p.insert("grow".into(), ParamValue::Float(s.grow));
         p.insert(
             "footprint".into(),
             ParamValue::Str(format!("{:?}", s.footprint.to_array())),

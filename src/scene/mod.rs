@@ -136,6 +136,16 @@ impl Object {
         self.discs.iter().map(|d| d.r).fold(f64::INFINITY, f64::min)
     }
 
+    /// The object's discs grown by `delta` (`r_i + delta`, centres unchanged): the ball model
+    /// of the object offset by `delta`, which lies inside the real object's `delta`-offset
+    /// (METHOD.md section 3, "Narrow passages"). `delta = 0` gives the discs unchanged.
+    pub fn grown_discs(&self, delta: f64) -> Vec<Disc> {
+        self.discs
+            .iter()
+            .map(|d| Disc::new(d.x, d.y, d.r + delta))
+            .collect()
+    }
+
     /// Object discs placed at a pose, in the workspace.
     pub fn discs_at(&self, pose: &Pose) -> Vec<Disc> {
         self.discs

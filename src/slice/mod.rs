@@ -65,6 +65,10 @@ pub struct SliceSettings {
     pub volume_refine: u32,
     pub prune: PruneRule,
     pub prune_margin: f64,
+    /// Every object disc grown by this much (`r_i + grow`): the build certifies for the object
+    /// offset by `grow` (METHOD.md section 3, "Narrow passages"). The partition, `rho` and
+    /// `diam` are those of the object as given, so every `grow` slices SO(2) the same way.
+    pub grow: f64,
 }
 
 /// Which collision discs a slice triangulates (dropping discs is always sound).
@@ -227,6 +231,11 @@ impl SliceMethod {
                 default: Some(ParamValue::Int(DEFAULT_VOLUME_REFINE as i64)),
                 doc: "refinement of the certified volume bounds, 0 to 10: each slice's interval is halved this many times for the integral (both bounds use the displacement over a sub-interval only) and the area of the region minus the discs is computed exactly except in cells around the union's vertices, subdivided 4 + this many times (the upper bound 2 fewer); each level costs about twice the last and never widens the interval",
             },
+            ParamSpec {
+                key: "grow",
+                default: Some(ParamValue::Float(0.0)),
+                doc: "grow every object disc by DELTA >= 0 (r_i + DELTA): every certificate then holds for the object offset by DELTA (narrow passages: disconnected at grow = DELTA bounds the passage width by DELTA); the slices, eps, rho and diam stay those of the object as given, the collision discs, pruning, query collision test and volumes use the grown discs",
+            },
         ]
     }
 
@@ -271,6 +280,11 @@ impl SliceMethod {
             Some(m) if m < 0.0 => return Err(rd.reject("prune_margin", m, "must be >= 0")),
             Some(m) => m,
             None => DEFAULT_PRUNE_MARGIN,
+        };
+        let grow = match rd.f64("grow")? {
+            Some(g) if g < 0.0 => return Err(rd.reject("grow", g, "must be >= 0")),
+            Some(g) => g,
+            None => 0.0,
         };
         let object = &scene.object;
         if object.discs.is_empty() {
@@ -384,6 +398,7 @@ impl SliceMethod {
             volume_refine,
             prune,
             prune_margin,
+            grow,
         })
     }
 }
@@ -432,10 +447,14 @@ impl SlicePrepared {
             scene: scene.name.clone(),
             reason: format!("{reason}; or use fewer slices (a larger eps_frac)"),
         })?;
+        // The core of a grown disc (radius r_i + grow - shrink) lies inside the grown disc at
+        // every orientation of its slice for the same reason as without growth: the shrink
+        // bounds the motion of the disc centre over the slice (rho, from the centres only).
+        let object = scene.object.grown_discs(settings.grow);
         Ok(SlicePrepared {
             settings,
             obstacles: scene.obstacles.discs.clone(),
-            object: scene.object.discs.clone(),
+            object,
         })
     }
 
@@ -579,6 +598,7 @@ impl Prepared for SlicePrepared {
         );
         p.insert("prune".into(), ParamValue::Str(s.prune.name().into()));
         p.insert("prune_margin".into(), ParamValue::Float(s.prune_margin));
+        p.insert("grow".into(), ParamValue::Float(s.grow));
         p
     }
 

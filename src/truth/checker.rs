@@ -6,8 +6,12 @@
 //! `clr(a) > tol`, `clr(b) > tol` and `|t_a - t_b| + rho |th_a - th_b| < clr(a) + clr(b) - tol`
 //! (see the module doc of [`crate::truth`] for why the linear bound); otherwise it is split at
 //! its midpoint and both halves are checked, down to a depth and an evaluation budget.
+//!
+//! The `_at` variants check a path for the object grown by a clearance `delta`: every `clr`
+//! above is the clearance minus `delta` (see the module doc of [`crate::truth`]), and an
+//! escape must leave the escape box of the grown object.
 
-use super::{escape_box, motion_rho, ClearanceModel, Geometry};
+use super::{escape_box_grown, motion_rho, ClearanceModel, Geometry};
 use crate::geometry::{angle_distance, Pose};
 use crate::scene::Scene;
 use serde::{Deserialize, Serialize};
@@ -70,13 +74,16 @@ struct Verifier<'a> {
     model: &'a ClearanceModel,
     rho: f64,
     tol: f64,
+    /// The clearance the path must keep (the object grown by it).
+    delta: f64,
     evaluations: usize,
 }
 
 impl Verifier<'_> {
+    /// The grown object's clearance: the model's minus `delta`.
     fn clearance(&mut self, p: &Pose) -> f64 {
         self.evaluations += 1;
-        self.model.clearance(p)
+        self.model.clearance(p) - self.delta
     }
 
     /// Checks one segment; `Err` says why it is not certified.
@@ -123,16 +130,40 @@ impl Verifier<'_> {
 
 /// Checks every segment of `path` for `geometry`, building the clearance model.
 pub fn check_path(scene: &Scene, path: &[Pose], geometry: Geometry) -> PathCheck {
+    check_path_at(scene, path, geometry, 0.0)
+}
+
+/// [`check_path`] for the object grown by `clearance` (every pose's clearance must exceed it).
+pub fn check_path_at(scene: &Scene, path: &[Pose], geometry: Geometry, clearance: f64) -> PathCheck {
     let model = ClearanceModel::new(scene, geometry);
-    check_path_with(scene, &model, path)
+    check_path_with_at(scene, &model, path, clearance)
 }
 
 /// [`check_path`] with a clearance model built by the caller (for many checks on one scene).
 pub fn check_path_with(scene: &Scene, model: &ClearanceModel, path: &[Pose]) -> PathCheck {
+    check_path_with_at(scene, model, path, 0.0)
+}
+
+/// [`check_path_with`] for the object grown by `clearance` (finite, `>= 0`; anything else
+/// fails the check).
+pub fn check_path_with_at(
+    scene: &Scene,
+    model: &ClearanceModel,
+    path: &[Pose],
+    clearance: f64,
+) -> PathCheck {
+    if !(clearance.is_finite() && clearance >= 0.0) {
+        return PathCheck::fail(
+            0,
+            0,
+            format!("clearance delta {clearance} is not a finite number >= 0"),
+        );
+    }
     let mut v = Verifier {
         model,
         rho: motion_rho(scene),
         tol: scene.tolerance(),
+        delta: clearance,
         evaluations: 0,
     };
     if path.is_empty() {
@@ -172,8 +203,21 @@ pub fn check_witness(
     target: &Target,
     path: &[Pose],
 ) -> PathCheck {
+    check_witness_at(scene, geometry, from, target, path, 0.0)
+}
+
+/// [`check_witness`] for the object grown by `clearance`: a valid result proves a passage of
+/// width above `clearance` from `from` to the target.
+pub fn check_witness_at(
+    scene: &Scene,
+    geometry: Geometry,
+    from: &Pose,
+    target: &Target,
+    path: &[Pose],
+    clearance: f64,
+) -> PathCheck {
     let model = ClearanceModel::new(scene, geometry);
-    check_witness_with(scene, &model, from, target, path)
+    check_witness_with_at(scene, &model, from, target, path, clearance)
 }
 
 /// [`check_witness`] with a clearance model built by the caller.
@@ -184,19 +228,31 @@ pub fn check_witness_with(
     target: &Target,
     path: &[Pose],
 ) -> PathCheck {
+    check_witness_with_at(scene, model, from, target, path, 0.0)
+}
+
+/// [`check_witness_with`] for the object grown by `clearance`.
+pub fn check_witness_with_at(
+    scene: &Scene,
+    model: &ClearanceModel,
+    from: &Pose,
+    target: &Target,
+    path: &[Pose],
+    clearance: f64,
+) -> PathCheck {
     let mut full = Vec::with_capacity(path.len() + 2);
     full.push(*from);
     full.extend_from_slice(path);
     if let Target::Pose(to) = target {
         full.push(*to);
     }
-    let check = check_path_with(scene, model, &full);
+    let check = check_path_with_at(scene, model, &full, clearance);
     if !check.valid {
         return check;
     }
     if let Target::Escape = target {
         let last = full[full.len() - 1];
-        let outside = escape_box(scene).grown(scene.tolerance());
+        let outside = escape_box_grown(scene, clearance).grown(scene.tolerance());
         if outside.contains(last.x, last.y) {
             return PathCheck::fail(
                 check.segments,
@@ -303,6 +359,50 @@ mod tests {
         assert!(check_path(&s, &[e, f], Geometry::Polygons).valid);
     }
 
+    /// `corridor:kappa=0.5`: the passage is `t + kappa` wide (t = 2.04, the bar's thickness),
+    /// so the bar at theta = 0 on the mid-line keeps polygon clearance `kappa / 2 = 0.25`
+    /// and ball-model clearance `(t + kappa) / 2 - r = 0.27` (the walls' cover discs lie
+    /// inside the walls, 1e-6 R off their edges), and no path keeps more.
+    #[test]
+    fn clearance_delta_below_the_passage_passes_above_it_fails() {
+        let s = crate::families::load_scene("corridor:kappa=0.5").unwrap();
+        let from = s.probe("left-a").unwrap().pose;
+        let to = s.probe("right-a").unwrap().pose;
+        for (g, designed) in [(Geometry::Polygons, 0.25), (Geometry::Ball, 0.27)] {
+            let below = designed - 0.03;
+            let opts = crate::truth::WitnessOptions::default()
+                .with_max_time(20.0)
+                .with_clearance(below);
+            let w = crate::truth::find_path(&s, &from, &to, g, &opts);
+            assert!(w.is_witness(), "{g} at {below}: {w:?}");
+            let path = w.poses();
+            let target = Target::Pose(to);
+            assert!(check_witness_at(&s, g, &from, &target, &path, below).valid);
+            // The same path, checked for the object grown past the passage's clearance.
+            let c = check_witness_at(&s, g, &from, &target, &path, designed + 0.01);
+            assert!(!c.valid, "{g}: {c:?}");
+            assert!(check_witness(&s, g, &from, &target, &path).valid);
+            for bad in [-0.01, f64::NAN, f64::INFINITY] {
+                let c = check_witness_at(&s, g, &from, &target, &path, bad);
+                assert!(!c.valid && c.failure.unwrap().contains("delta"), "{bad}");
+            }
+        }
+    }
+
+    #[test]
+    fn escape_at_a_delta_must_leave_the_grown_box() {
+        let s = wall_scene();
+        let from = Pose::new(-2.0, 5.0, PI / 2.0);
+        let b = crate::truth::escape_box(&s);
+        // Just outside the box of the object as given, inside the box of the grown object.
+        let out = [Pose::new(b.xmin - 0.01, 5.0, PI / 2.0)];
+        assert!(check_witness_at(&s, Geometry::Ball, &from, &Target::Escape, &out, 0.0).valid);
+        let c = check_witness_at(&s, Geometry::Ball, &from, &Target::Escape, &out, 0.05);
+        assert!(!c.valid && c.failure.unwrap().contains("inside the box"));
+        let far = [Pose::new(b.xmin - 0.06, 5.0, PI / 2.0)];
+        assert!(check_witness_at(&s, Geometry::Ball, &from, &Target::Escape, &far, 0.05).valid);
+    }
+
     #[test]
     fn witness_endpoints_and_escape_box() {
         let s = wall_scene();
@@ -314,7 +414,7 @@ mod tests {
         let from = Pose::new(-2.0, 5.0, PI / 2.0);
         let c = check_witness(&s, Geometry::Polygons, &from, &Target::Escape, &[]);
         assert!(!c.valid && c.failure.unwrap().contains("inside the box"));
-        let b = escape_box(&s);
+        let b = crate::truth::escape_box(&s);
         assert!(b.contains(from.x, from.y));
         let out = [Pose::new(b.xmin - 0.01, 5.0, PI / 2.0)];
         assert!(check_witness(&s, Geometry::Polygons, &from, &Target::Escape, &out).valid);

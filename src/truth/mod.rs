@@ -17,13 +17,23 @@
 //! along the segment (the chord form `2 sin(|dth|/2) rho` is not), so a segment is free when
 //! its linear bound `L` satisfies `L < clr(a) + clr(b)`: every point of the segment is then
 //! closer than `clr` to one of its ends.
+//!
+//! **Clearance delta** ([`WitnessOptions::clearance`], the checker's `_at` functions): a path
+//! for the object grown by `delta` uses `clr - delta` in place of `clr` everywhere (a pose is
+//! free only if its clearance exceeds `delta`, a segment is certified iff
+//! `L < (clr(a) - delta) + (clr(b) - delta)`), with the same `rho` and `L`: the grown object's
+//! separation is the given object's minus `delta`, and that changes no faster than the given
+//! object's points move. A checked path at `delta` keeps clearance above `delta` all along, so
+//! it proves that the passage it crosses is wider than `delta`.
 
 pub mod checker;
 pub mod planner;
 pub mod score;
 pub mod table;
 
-pub use checker::{check_path, check_witness, PathCheck, Target};
+pub use checker::{
+    check_path, check_path_at, check_witness, check_witness_at, PathCheck, Target,
+};
 pub use planner::{find_escape, find_path, WitnessOptions, WitnessPlanner, WitnessResult};
 pub use score::{score, Score};
 pub use table::{
@@ -108,5 +118,11 @@ pub fn motion_rho(scene: &Scene) -> f64 {
 /// The region every escape must reach: a pose whose G lies strictly outside this box has its
 /// whole object outside the obstacles' bounding box, from where it moves away freely.
 pub fn escape_box(scene: &Scene) -> crate::geometry::Bounds {
-    scene.obstacles.bounds().grown(scene.object.diam())
+    escape_box_grown(scene, 0.0)
+}
+
+/// [`escape_box`] for the object grown by `delta` (a witness at clearance `delta`): the
+/// grown object reaches `delta` farther from G.
+pub fn escape_box_grown(scene: &Scene, delta: f64) -> crate::geometry::Bounds {
+    scene.obstacles.bounds().grown(scene.object.diam() + delta)
 }

@@ -7,9 +7,13 @@
 //! less than a minimum step and never more than `step`. A greedy straight-line attempt runs
 //! before any sampling. Every path found is handed to the independent
 //! [`checker`](super::checker); [`WitnessResult::checked`] is its verdict.
+//!
+//! With [`WitnessOptions::clearance`] = delta the search is for the object grown by delta:
+//! every clearance it uses is the model's minus delta, escapes leave the grown object's
+//! escape box, and the checker checks at the same delta.
 
-use super::checker::{check_witness_with, Target};
-use super::{escape_box, motion_rho, ClearanceModel, Geometry};
+use super::checker::{check_witness_with_at, Target};
+use super::{escape_box_grown, motion_rho, ClearanceModel, Geometry};
 use crate::geometry::{angle_distance, wrap_angle, Bounds, Pose};
 use crate::scene::Scene;
 use rand::{Rng, SeedableRng};
@@ -42,6 +46,11 @@ pub struct WitnessOptions {
     /// also grows by simple motions: an aligned object then slides through a passage, and an
     /// object at a spot where it can turn turns in place (default 0.6).
     pub coordinate_moves: f64,
+    /// The clearance delta the path must keep: the object grown by delta (every pose free
+    /// only if its clearance exceeds delta; the checker checks at the same delta). A checked
+    /// path at delta proves the passage it takes wider than delta. Finite, `>= 0` (default 0).
+    #[serde(default)]
+    pub clearance: f64,
 }
 
 impl Default for WitnessOptions {
@@ -55,6 +64,7 @@ impl Default for WitnessOptions {
             max_depth: 8,
             shortcut: true,
             coordinate_moves: 0.6,
+            clearance: 0.0,
         }
     }
 }
@@ -74,6 +84,10 @@ impl WitnessOptions {
     }
     pub fn with_step(mut self, step: f64) -> Self {
         self.step = Some(step);
+        self
+    }
+    pub fn with_clearance(mut self, delta: f64) -> Self {
+        self.clearance = delta;
         self
     }
 }
@@ -160,7 +174,10 @@ impl<'a> WitnessPlanner<'a> {
     pub fn path(&self, from: &Pose, to: &Pose, options: &WitnessOptions) -> WitnessResult {
         let t0 = Instant::now();
         let mut search = Search::new(self, options);
-        let outcome = search.connect_poses(from, to);
+        let outcome = match bad_clearance(options) {
+            Some(why) => Err(why),
+            None => search.connect_poses(from, to),
+        };
         self.finish(t0, search, outcome, from, &Target::Pose(*to))
     }
 
@@ -168,7 +185,10 @@ impl<'a> WitnessPlanner<'a> {
     pub fn escape(&self, from: &Pose, options: &WitnessOptions) -> WitnessResult {
         let t0 = Instant::now();
         let mut search = Search::new(self, options);
-        let outcome = search.escape(from);
+        let outcome = match bad_clearance(options) {
+            Some(why) => Err(why),
+            None => search.escape(from),
+        };
         self.finish(t0, search, outcome, from, &Target::Escape)
     }
 
@@ -186,7 +206,14 @@ impl<'a> WitnessPlanner<'a> {
                 if search.options.shortcut {
                     path = search.shortcut(path);
                 }
-                let check = check_witness_with(self.scene, &self.model, from, target, &path);
+                let check = check_witness_with_at(
+                    self.scene,
+                    &self.model,
+                    from,
+                    target,
+                    &path,
+                    search.options.clearance,
+                );
                 let failure = check
                     .failure
                     .map(|f| format!("checker rejected the path: {f}"));
@@ -204,6 +231,12 @@ impl<'a> WitnessPlanner<'a> {
             failure,
         }
     }
+}
+
+/// Why `options.clearance` cannot be searched for (not finite, or negative).
+fn bad_clearance(options: &WitnessOptions) -> Option<String> {
+    let d = options.clearance;
+    (!(d.is_finite() && d >= 0.0)).then(|| format!("clearance delta {d} is not a finite number >= 0"))
 }
 
 #[derive(Clone, Copy)]
@@ -358,6 +391,8 @@ struct Search<'a> {
     tol: f64,
     max_step: f64,
     min_step: f64,
+    /// The clearance delta: every clearance the search uses is the model's minus it.
+    delta: f64,
     sample_box: Bounds,
     exit_box: Bounds,
     /// Orientations that align the object's main direction with a dominant obstacle edge
@@ -371,7 +406,13 @@ impl<'a> Search<'a> {
     fn new(planner: &'a WitnessPlanner<'a>, options: &'a WitnessOptions) -> Self {
         let scene = planner.scene;
         let radius = scene.object.diam().max(scene.tolerance());
-        let exit_box = escape_box(scene);
+        // A bad delta is refused before the search runs; 0 keeps `Search::new` total.
+        let delta = if bad_clearance(options).is_none() {
+            options.clearance
+        } else {
+            0.0
+        };
+        let exit_box = escape_box_grown(scene, delta);
         let mut sample_box = scene.bounds;
         if !exit_box.is_empty() {
             sample_box.include_point(&crate::geometry::P2::new(exit_box.xmin, exit_box.ymin));
@@ -388,6 +429,7 @@ impl<'a> Search<'a> {
             tol: scene.tolerance(),
             max_step: options.step.unwrap_or(2.0 * radius).max(scene.tolerance()),
             min_step: 0.05 * min_r,
+            delta,
             sample_box,
             exit_box,
             aligned: aligned_orientations(scene),
@@ -396,8 +438,9 @@ impl<'a> Search<'a> {
         }
     }
 
+    /// The grown object's clearance.
     fn clearance(&self, p: &Pose) -> f64 {
-        self.planner.model.clearance(p)
+        self.planner.model.clearance(p) - self.delta
     }
 
     fn out_of_time(&self) -> bool {
@@ -773,7 +816,7 @@ mod tests {
         );
         assert!(r.found && r.checked, "{r:?}");
         let last = r.path.last().unwrap();
-        assert!(!escape_box(&s).contains(last[0], last[1]));
+        assert!(!crate::truth::escape_box(&s).contains(last[0], last[1]));
         // Door narrower than the bar's width (1): caged for the polygons.
         let s = room(0.8);
         let opts = WitnessOptions::default().with_max_iterations(3000);
