@@ -400,6 +400,7 @@ fn parameters_are_checked_and_recorded() {
         "tolerance",
         "rho_lift",
         "seam_margin",
+        "grow",
     ] {
         assert!(params.contains_key(k), "{k} missing from {params:?}");
     }
@@ -410,7 +411,15 @@ fn parameters_are_checked_and_recorded() {
         .collect();
     assert_eq!(
         keys,
-        ["samples", "seed", "sampler", "seam", "depth", "tolerance"]
+        [
+            "samples",
+            "seed",
+            "sampler",
+            "seam",
+            "depth",
+            "tolerance",
+            "grow"
+        ]
     );
 }
 

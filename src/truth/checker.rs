@@ -134,7 +134,12 @@ pub fn check_path(scene: &Scene, path: &[Pose], geometry: Geometry) -> PathCheck
 }
 
 /// [`check_path`] for the object grown by `clearance` (every pose's clearance must exceed it).
-pub fn check_path_at(scene: &Scene, path: &[Pose], geometry: Geometry, clearance: f64) -> PathCheck {
+pub fn check_path_at(
+    scene: &Scene,
+    path: &[Pose],
+    geometry: Geometry,
+    clearance: f64,
+) -> PathCheck {
     let model = ClearanceModel::new(scene, geometry);
     check_path_with_at(scene, &model, path, clearance)
 }

@@ -31,9 +31,7 @@ pub mod planner;
 pub mod score;
 pub mod table;
 
-pub use checker::{
-    check_path, check_path_at, check_witness, check_witness_at, PathCheck, Target,
-};
+pub use checker::{check_path, check_path_at, check_witness, check_witness_at, PathCheck, Target};
 pub use planner::{find_escape, find_path, WitnessOptions, WitnessPlanner, WitnessResult};
 pub use score::{score, Score};
 pub use table::{

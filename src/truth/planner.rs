@@ -236,7 +236,8 @@ impl<'a> WitnessPlanner<'a> {
 /// Why `options.clearance` cannot be searched for (not finite, or negative).
 fn bad_clearance(options: &WitnessOptions) -> Option<String> {
     let d = options.clearance;
-    (!(d.is_finite() && d >= 0.0)).then(|| format!("clearance delta {d} is not a finite number >= 0"))
+    (!(d.is_finite() && d >= 0.0))
+        .then(|| format!("clearance delta {d} is not a finite number >= 0"))
 }
 
 #[derive(Clone, Copy)]
