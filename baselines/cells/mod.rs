@@ -116,7 +116,7 @@ impl Method for CellMethod {
             ParamSpec {
                 key: "grow",
                 default: Some(ParamValue::Float(0.0)),
-                doc: "grow the object by DELTA >= 0: every certificate then holds for the object                       offset by DELTA (ball model: discs r_i + DELTA; polygons: the polygon                       separation minus DELTA decides FREE; the box grows by DELTA more); the                       motion bounds and min_cell keep the object as given",
+                doc: "grow the object by DELTA >= 0: every certificate then holds for the object offset by DELTA (ball model: discs r_i + DELTA; polygons: the polygon separation minus DELTA decides FREE; the box grows by DELTA more); the motion bounds and min_cell keep the object as given",
             },
         ]
     }

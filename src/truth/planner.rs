@@ -826,6 +826,26 @@ mod tests {
     }
 
     #[test]
+    fn a_bad_clearance_delta_finds_nothing() {
+        let s = room(3.0);
+        let (a, b) = (Pose::new(-6.0, -6.0, 0.3), Pose::new(6.0, 6.0, 2.0));
+        for bad in [-0.1, f64::NAN, f64::INFINITY] {
+            let o = WitnessOptions::default().with_clearance(bad);
+            let r = find_path(&s, &a, &b, Geometry::Ball, &o);
+            assert!(!r.found && r.failure.unwrap().contains("delta"), "{bad}");
+            let r = find_escape(&s, &a, Geometry::Ball, &o);
+            assert!(!r.found && r.failure.unwrap().contains("delta"), "{bad}");
+        }
+        // The room is 20 wide: grown by 0.5 the bar still moves inside it and out of the
+        // 3-wide door (1 thick, grown 2 thick); grown by 1.5 (4 thick) it cannot leave.
+        let o = WitnessOptions::default().with_clearance(0.5);
+        assert!(find_path(&s, &a, &b, Geometry::Ball, &o).is_witness());
+        assert!(find_escape(&s, &a, Geometry::Ball, &o).is_witness());
+        let o = o.with_clearance(1.5).with_max_iterations(2000);
+        assert!(!find_escape(&s, &a, Geometry::Ball, &o).is_witness());
+    }
+
+    #[test]
     fn same_seed_same_path() {
         let s = room(3.0);
         let o = WitnessOptions::default().with_seed(5).with_max_time(60.0);
