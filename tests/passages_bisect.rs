@@ -260,6 +260,7 @@ fn corridor_interval_contains_the_designed_ball_width() {
         );
         // Not the trivial bound: the growth that blocks the passage was found.
         assert!(up.width_upper < 0.5 * cap, "{name}: {up:?}");
+        eprintln!("corridor kappa={kappa}, {name}: {up:?}");
         uppers.push(up.width_upper);
     }
     let ceiling = uppers.iter().copied().fold(f64::INFINITY, f64::min);
