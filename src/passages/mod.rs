@@ -11,9 +11,15 @@
 
 pub mod bisect;
 
+use crate::collision::BallModel;
+use crate::error::{Error, Result};
+use crate::geometry::Pose;
 use crate::method::Params;
+use crate::scene::Scene;
+use crate::truth::WitnessOptions;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
+use std::time::Instant;
 
 /// The name of the far end of an escape pair.
 pub const INFINITY: &str = "infinity";
@@ -104,8 +110,8 @@ impl Default for PassageOptions {
             escape: false,
             rel_tol: 1e-3,
             max_builds: 24,
-            max_witnesses: 12,
-            witness_time: 2.0,
+            max_witnesses: 10,
+            witness_time: 1.0,
             lower_geometry: crate::truth::Geometry::Ball,
             force_bisection: false,
             threads: 1,
@@ -129,4 +135,193 @@ pub struct PassagesReport {
     /// Time of the witness bisections, milliseconds.
     pub lower_ms: f64,
     pub time_ms: f64,
+}
+
+/// The probe pairs a run answers: `(a, Some(b))` by probe index, `(a, None)` for a way out.
+fn resolve_pairs(scene: &Scene, opts: &PassageOptions) -> Result<Vec<(usize, Option<usize>)>> {
+    let index = |name: &str| -> Result<usize> {
+        scene
+            .probes
+            .iter()
+            .position(|p| p.name == name)
+            .ok_or_else(|| {
+                let known: Vec<&str> = scene.probes.iter().map(|p| p.name.as_str()).collect();
+                Error::Other(format!(
+                    "scene `{}`: no probe named `{name}` (probes: {})",
+                    scene.name,
+                    if known.is_empty() {
+                        "none".to_string()
+                    } else {
+                        known.join(", ")
+                    }
+                ))
+            })
+    };
+    let n = scene.probes.len();
+    let mut out = Vec::new();
+    match &opts.pairs {
+        Some(list) => {
+            for [a, b] in list {
+                let ia = index(a)?;
+                if b == INFINITY {
+                    out.push((ia, None));
+                } else {
+                    out.push((ia, Some(index(b)?)));
+                }
+            }
+        }
+        None => {
+            for a in 0..n {
+                for b in a + 1..n {
+                    out.push((a, Some(b)));
+                }
+            }
+        }
+    }
+    if opts.escape {
+        for a in 0..n {
+            if !out.contains(&(a, None)) {
+                out.push((a, None));
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// Width intervals of probe pairs (and ways out) of a scene; see the module documentation.
+pub fn compute(scene: &Scene, opts: &PassageOptions) -> Result<PassagesReport> {
+    let t0 = Instant::now();
+    if let Some(v) = opts.params.get("grow") {
+        return Err(Error::BadMethodParameter {
+            method: opts.method.clone(),
+            key: "grow".into(),
+            value: v.clone(),
+            reason: "passages sets grow itself (the bisection's delta); leave it out".into(),
+        });
+    }
+    let method = crate::solve::method(&opts.method)?;
+    let params = method.prepare(scene, &opts.params)?.resolved_params();
+    let pairs = resolve_pairs(scene, opts)?;
+    let poses: Vec<Pose> = scene.probes.iter().map(|p| p.pose).collect();
+    let ball = BallModel::new(scene);
+    let tol = scene.tolerance();
+    let clearance: Vec<f64> = poses.iter().map(|p| ball.signed_distance(p)).collect();
+    let name = |i: Option<usize>| match i {
+        Some(i) => scene.probes[i].name.clone(),
+        None => INFINITY.to_string(),
+    };
+    let mut rows: Vec<PairWidth> = pairs
+        .iter()
+        .map(|&(a, b)| PairWidth {
+            a: name(Some(a)),
+            b: name(b),
+            status: PairStatus::Interval,
+            width_lower: None,
+            width_upper: None,
+            upper_source: String::new(),
+            bottleneck: None,
+            designed_width: None,
+            time_ms: 0.0,
+        })
+        .collect();
+    let in_collision = |i: usize| !(clearance[i].is_finite() && clearance[i] >= tol);
+    let tu = Instant::now();
+    let mut builds = 0;
+    if opts.method == "slice" && !opts.force_bisection {
+        let (sol, f) = crate::slice::SlicePrepared::new(scene, &opts.params)?
+            .build_with_filtration(opts.threads)?;
+        builds = 1;
+        let w = f.widths(&sol, &poses);
+        let n = poses.len();
+        for (row, &(a, b)) in rows.iter_mut().zip(&pairs) {
+            let bi = b.unwrap_or(n);
+            row.upper_source = "filtration".into();
+            if w.collision[a] || b.is_some_and(|b| w.collision[b]) {
+                row.status = PairStatus::Collision;
+                continue;
+            }
+            match w.bound[a][bi] {
+                None => {
+                    row.status = PairStatus::Disconnected;
+                    row.width_upper = Some(0.0);
+                }
+                Some((t, d)) => {
+                    row.width_upper = Some(t);
+                    row.bottleneck = Some(Bottleneck {
+                        slice: Some(d.slice),
+                        x: d.x,
+                        y: d.y,
+                        theta: d.theta,
+                        kind: d.kind.name().into(),
+                    });
+                }
+            }
+        }
+    } else {
+        for (row, &(a, b)) in rows.iter_mut().zip(&pairs) {
+            let t = Instant::now();
+            row.upper_source = "bisection".into();
+            if in_collision(a) || b.is_some_and(in_collision) {
+                row.status = PairStatus::Collision;
+                continue;
+            }
+            let cap = b.map_or(clearance[a], |b| clearance[a].min(clearance[b]));
+            let u = bisect::upper_by_bisection(
+                scene,
+                &opts.method,
+                &opts.params,
+                &poses[a],
+                b.map(|b| &poses[b]),
+                cap,
+                opts.rel_tol,
+                opts.max_builds,
+                opts.threads,
+            )?;
+            builds += u.builds;
+            if u.proved_at_zero {
+                row.status = PairStatus::Disconnected;
+                row.width_upper = Some(0.0);
+            } else {
+                row.width_upper = Some(u.width_upper);
+            }
+            row.time_ms += t.elapsed().as_secs_f64() * 1e3;
+        }
+    }
+    let upper_ms = tu.elapsed().as_secs_f64() * 1e3;
+    let tl = Instant::now();
+    let witness = WitnessOptions::default()
+        .with_seed(opts.seed)
+        .with_max_time(opts.witness_time);
+    for (row, &(a, b)) in rows.iter_mut().zip(&pairs) {
+        let Some(upper) = row
+            .width_upper
+            .filter(|_| row.status == PairStatus::Interval)
+        else {
+            continue;
+        };
+        let t = Instant::now();
+        let l = bisect::lower_by_witness(
+            scene,
+            opts.lower_geometry,
+            &poses[a],
+            b.map(|b| &poses[b]),
+            upper,
+            opts.rel_tol,
+            opts.max_witnesses,
+            &witness,
+        );
+        row.width_lower = l.width_lower;
+        row.time_ms += t.elapsed().as_secs_f64() * 1e3;
+    }
+    let lower_ms = tl.elapsed().as_secs_f64() * 1e3;
+    Ok(PassagesReport {
+        scene: scene.name.clone(),
+        method: opts.method.clone(),
+        params,
+        pairs: rows,
+        builds,
+        upper_ms,
+        lower_ms,
+        time_ms: t0.elapsed().as_secs_f64() * 1e3,
+    })
 }
