@@ -69,6 +69,7 @@ fn fallback_scene() -> Scene {
         warnings: vec![],
         known_paths: vec![],
         queries: vec![],
+        designed_widths: vec![],
     }
 }
 

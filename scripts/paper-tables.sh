@@ -22,6 +22,7 @@ run paper-table2 t2
 run methods methods
 run delta-completeness delta
 run volume-convergence volume
+run passages passages
 
 for fmt in markdown latex; do
     ext=md; [ "$fmt" = latex ] && ext=tex
@@ -30,6 +31,7 @@ for fmt in markdown latex; do
     "$bin" table methods results/methods --format "$fmt" > "results/tables/methods.$ext"
     "$bin" table delta results/delta --format "$fmt" > "results/tables/delta.$ext"
     "$bin" table volume results/volume --format "$fmt" > "results/tables/volume.$ext"
+    "$bin" table passages results/passages --format "$fmt" > "results/tables/passages.$ext"
 done
 "$bin" plot time-eps results/t1 --out results/figures/time-eps.svg
 "$bin" plot components-eps results/t1 --out results/figures/components-eps.svg
@@ -38,5 +40,6 @@ done
 "$bin" plot time-completeness results/methods --out results/figures/time-completeness.svg
 "$bin" plot volume-refine results/volume --out results/figures/volume-refine.svg
 "$bin" plot volume-time results/volume --out results/figures/volume-time.svg
+"$bin" plot passages results/passages --out results/figures/passages.svg
 cat results/tables/table1.md
 echo "tables in results/tables, figures in results/figures"

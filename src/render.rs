@@ -207,6 +207,24 @@ pub fn render_scene(scene: &Scene) -> String {
 /// component (the infinity component pale grey, outside the hull left white), probes marked
 /// (filled when their orientation lies in this slice).
 pub fn render_slice(scene: &Scene, view: &crate::slice::SliceView) -> String {
+    let (mut svg, components) = slice_svg(scene, view);
+    svg.caption(&format!(
+        "{}: slice {} (theta in [{:.4}, {:.4}], core at {:.4}, shrink {:.4}); {} discs, {} free triangles, {} bounded components",
+        scene.name,
+        view.slice,
+        view.lo,
+        view.hi,
+        view.phi,
+        view.shrink,
+        view.discs.len(),
+        view.free_triangles.len(),
+        components
+    ));
+    svg.finish()
+}
+
+/// The slice figure without its caption, and the number of bounded components drawn.
+fn slice_svg(scene: &Scene, view: &crate::slice::SliceView) -> (Svg, usize) {
     let mut b = scene_view(scene);
     for d in &view.discs {
         b.include_disc(d);
@@ -252,18 +270,52 @@ pub fn render_slice(scene: &Scene, view: &crate::slice::SliceView) -> String {
             11.0,
         );
     }
-    svg.caption(&format!(
-        "{}: slice {} (theta in [{:.4}, {:.4}], core at {:.4}, shrink {:.4}); {} discs, {} free triangles, {} bounded components",
-        scene.name,
-        view.slice,
-        view.lo,
-        view.hi,
-        view.phi,
-        view.shrink,
-        view.discs.len(),
-        view.free_triangles.len(),
-        order.len()
-    ));
+    (svg, order.len())
+}
+
+/// The bottleneck of a narrow passage (issue 15): on the slice containing its orientation
+/// when the slice method's view is given (else on the scene's obstacles), the object posed
+/// at the bottleneck, a cross at its reference point and the object's discs grown by the
+/// width (`grown`, the clearance the passage allows) drawn as outlines.
+pub fn render_bottleneck(
+    scene: &Scene,
+    view: Option<&crate::slice::SliceView>,
+    pose: &Pose,
+    grown: Option<f64>,
+    caption: &str,
+) -> String {
+    let mut svg = match view {
+        Some(v) => slice_svg(scene, v).0,
+        None => {
+            let mut svg = Svg::new(scene_view(scene), 1000.0);
+            draw_obstacles(&mut svg, scene);
+            svg
+        }
+    };
+    draw_object(&mut svg, scene, pose, PALETTE[2]);
+    if let Some(g) = grown.filter(|g| g.is_finite() && *g > 0.0) {
+        for d in scene.object.discs_at(pose) {
+            svg.circle(&Disc::new(d.x, d.y, d.r + g), "none", PALETTE[4], 1.0);
+        }
+    }
+    let s = scene.object.min_radius().max(1e-9);
+    svg.polyline(
+        &[
+            P2::new(pose.x - s, pose.y - s),
+            P2::new(pose.x + s, pose.y + s),
+        ],
+        "black",
+        1.5,
+    );
+    svg.polyline(
+        &[
+            P2::new(pose.x - s, pose.y + s),
+            P2::new(pose.x + s, pose.y - s),
+        ],
+        "black",
+        1.5,
+    );
+    svg.caption(caption);
     svg.finish()
 }
 
@@ -289,4 +341,30 @@ pub fn render_path(scene: &Scene, path: &[Pose], title: &str) -> String {
     svg.polyline(&pts, "#d62728", 1.5);
     svg.caption(title);
     svg.finish()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bottleneck_figure_shows_the_pose_on_the_slice_or_the_scene() {
+        let scene = crate::families::build_family("corridor:kappa=1").unwrap();
+        let pose = Pose::new(17.0, 6.0, 0.0);
+        let plain = render_bottleneck(&scene, None, &pose, Some(0.5), "narrowest passage");
+        assert!(plain.starts_with("<?xml") && plain.contains("narrowest passage"));
+        // The object's discs grown by the width are outlined (fill none) around the pose.
+        assert_eq!(plain.matches(r#"fill="none" fill-opacity="1""#).count(), 5);
+        let given = [("eps_frac".to_string(), "0.3".to_string())].into();
+        let sol = crate::slice::build_slice_solution(&scene, &given, 1).unwrap();
+        let view = sol.slice_view(0.0);
+        let on_slice = render_bottleneck(&scene, Some(&view), &pose, None, "slice figure");
+        assert!(on_slice.contains("slice figure"));
+        assert_eq!(
+            on_slice.matches(r#"fill="none" fill-opacity="1""#).count(),
+            0
+        );
+        // The slice's free triangles are drawn (polygons beyond the object's own).
+        assert!(on_slice.matches("<polygon").count() > plain.matches("<polygon").count());
+    }
 }

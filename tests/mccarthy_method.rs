@@ -91,6 +91,7 @@ fn ring_scene(removed: usize) -> Scene {
         warnings: vec![],
         known_paths: vec![],
         queries: vec![],
+        designed_widths: vec![],
     }
 }
 

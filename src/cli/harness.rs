@@ -112,7 +112,7 @@ pub fn main_merge(args: &MergeArgs) -> Result<i32> {
 /// `cagebench table NAME DIR [--format markdown|latex|csv]`
 #[derive(clap::Args, Clone, Debug)]
 pub struct TableArgs {
-    /// table1, table2, methods, delta or volume.
+    /// table1, table2, methods, delta, volume or passages.
     pub name: String,
     /// Result folder.
     pub dir: PathBuf,
@@ -132,7 +132,8 @@ pub fn main_table(args: &TableArgs, out: &mut String) -> Result<i32> {
 /// `cagebench plot NAME DIR --out FILE.svg`
 #[derive(clap::Args, Clone, Debug)]
 pub struct PlotArgs {
-    /// time-eps, components-eps, volume-eps, delta, time-completeness, volume-refine or volume-time.
+    /// time-eps, components-eps, volume-eps, delta, time-completeness, volume-refine,
+    /// volume-time or passages.
     pub name: String,
     /// Result folder.
     pub dir: PathBuf,

@@ -3,13 +3,15 @@
 //! - [`catalog`]: `scenes`, `methods` (what can be asked for);
 //! - [`scene`]: `show`, `render`, `export`, `export-log` (scenes and files);
 //! - [`solve`]: `solve`, `query`, `witness` (answers on one scene);
-//! - [`harness`]: `run`, `merge`, `table`, `plot`, `compare` (experiment suites).
+//! - [`harness`]: `run`, `merge`, `table`, `plot`, `compare` (experiment suites);
+//! - [`passages`]: `passages` (certified narrow-passage widths, issue 15).
 //!
 //! Every entry point writes its standard output into a `String` (written once at the end by
 //! the binary, so that a closed pipe ends the program quietly) and returns the exit code.
 
 pub mod catalog;
 pub mod harness;
+pub mod passages;
 pub mod scene;
 pub mod solve;
 
@@ -64,10 +66,11 @@ pub enum Command {
     Run(harness::RunArgs),
     /// Merge shard result folders (their meta must agree).
     Merge(harness::MergeArgs),
-    /// Print a table (table1, table2, methods, delta, volume) computed from a result folder's CSVs.
+    /// Print a table (table1, table2, methods, delta, volume, passages) computed from a result
+    /// folder's CSVs.
     Table(harness::TableArgs),
     /// Draw a figure (time-eps, components-eps, volume-eps, delta, time-completeness,
-    /// volume-refine, volume-time) as SVG.
+    /// volume-refine, volume-time, passages) as SVG.
     Plot(harness::PlotArgs),
     /// Compare two result folders; exit 1 on a regression.
     Compare(harness::CompareArgs),
@@ -75,6 +78,9 @@ pub enum Command {
     Witness(solve::WitnessArgs),
     /// Ask one question: are two configurations disconnected, or is one caged?
     Query(solve::QueryArgs),
+    /// Certified narrow-passage width intervals of probe pairs (and ways out), with the
+    /// bottleneck of each.
+    Passages(passages::PassagesArgs),
 }
 
 /// Runs one command; standard output goes into `out`, the result is the exit code.
@@ -99,6 +105,7 @@ pub fn run(cli: Cli, out: &mut String) -> Result<i32> {
         Command::Solve(a) => solve::solve(&a, out),
         Command::Witness(a) => solve::witness(&a, out),
         Command::Query(a) => solve::query(&a, out),
+        Command::Passages(a) => passages::passages(&a, out),
         Command::Run(a) => harness::main_run(&a, out),
         Command::Merge(a) => harness::main_merge(&a),
         Command::Table(a) => harness::main_table(&a, out),

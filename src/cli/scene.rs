@@ -50,10 +50,25 @@ pub fn show(a: &ShowArgs, out: &mut String) -> Result<i32> {
         if let Some(rep) = &solution {
             v["ompl_solution"] = serde_json::to_value(rep)?;
         }
+        v["designed_widths"] = serde_json::to_value(&s.designed_widths)?;
         return print_json(out, &v);
     }
     out.push_str(&summary.to_text());
     print_solution_line(solution.as_ref(), out);
+    for w in &s.designed_widths {
+        let poly = w
+            .polygon_width
+            .map(|p| format!(", polygons {p}"))
+            .unwrap_or_default();
+        outln!(
+            out,
+            "  designed width {} - {}: {} (ball model{poly}): {}",
+            w.a,
+            w.b,
+            w.width,
+            w.derivation
+        );
+    }
     Ok(0)
 }
 

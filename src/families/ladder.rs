@@ -27,6 +27,10 @@
 //! Regions: `legA` (horizontal leg, bar at `theta = 0`), `legB` (vertical leg, bar at
 //! `theta = pi/2`), both bounded, and the `outside` (unbounded). Defaults (`a = b = 6`,
 //! `length = 20`, `r = 1`): blocked (the bound is 16.97); `length = 10` turns (below 10.64).
+//!
+//! **No designed width is stated**: when the bar turns, its bottleneck is the corner, where
+//! the clearance depends on the turning motion (a thick ladder problem with no closed form
+//! we can certify), and the legs are closed, so no way out.
 
 use super::shapes::{assemble, probe, region, Bar, Parts};
 use super::{Family, FamilyParam, FamilyParams};

@@ -22,12 +22,25 @@
 //! exit is unbounded. Only the first `probe_regions` components (in room order), any
 //! unbounded one, and the `outside` are listed and probed (two probes each), so that large
 //! mazes keep a small probe set; unlisted components are simply not described.
+//!
+//! **Designed widths** (ball model; [`super::widths`]): every path between rooms crosses a
+//! door, and the wide doors are all alike: the bar slides through one along its axis keeping
+//! `(t + r) / 2 - r = 0.52 r` plus the cover's inset of the door faces' discs (measured on
+//! the scene's discs, for every wide door; no path keeps more through any of them), while a
+//! narrow door (`t / 2 < 2 r`) blocks even the ball model (checked on the discs). The bar
+//! turns about a room's centre with about `r`. So a region's two probes in different rooms
+//! (`NAME-a` - `NAME-b`), and an unbounded region's probes and the way out (`NAME` -
+//! `infinity`, `NAME` - `outside`) have the door's width. Polygons: `r / 2`. Stated only when
+//! every wide door agrees, every narrow door blocks, and every probe involved keeps more than
+//! the width (the outside probes move straight away from the maze, their clearance growing).
 
 use super::shapes::{assemble, probe, region, Bar, Parts};
+use super::widths::{straight_passage, StraightPassage, AGREE};
 use super::{Family, FamilyParam, FamilyParams};
+use crate::collision::BallModel;
 use crate::error::Result;
-use crate::geometry::Polygon;
-use crate::scene::Scene;
+use crate::geometry::{Disc, Polygon, P2, V2};
+use crate::scene::{DesignedWidth, Scene};
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -203,6 +216,18 @@ impl Family for Maze {
         }
         // Door intervals per wall line.
         let centre = |k: usize| (k as f64 + 0.5) * c + 0.5 * w;
+        // Every door as (passage, wide?), for the designed widths.
+        let mut passages: Vec<(StraightPassage, bool)> = Vec::new();
+        let door_passage = |cx: f64, cy: f64, vertical_wall: bool, width: f64| StraightPassage {
+            centre: P2::new(cx, cy),
+            axis: if vertical_wall {
+                V2::new(1.0, 0.0)
+            } else {
+                V2::new(0.0, 1.0)
+            },
+            half_width: 0.5 * width,
+            half_length: 0.5 * w,
+        };
         let mut hdoors: BTreeMap<usize, Vec<(f64, f64)>> = BTreeMap::new(); // row line j
         let mut vdoors: BTreeMap<(usize, usize), f64> = BTreeMap::new(); // (line i, row j)
         for (e, &(a, _, vertical)) in edges.iter().enumerate() {
@@ -212,9 +237,17 @@ impl Family for Maze {
                 Door::Narrow => narrow,
             };
             let (ia, ja) = (a % n, a / n);
+            let is_wide = doors[e] == Door::Wide;
             if vertical {
+                let x0 = (ia + 1) as f64 * c;
+                passages.push((door_passage(x0 + 0.5 * w, centre(ja), true, width), is_wide));
                 vdoors.insert((ia + 1, ja), width);
             } else {
+                let y0 = (ja + 1) as f64 * c;
+                passages.push((
+                    door_passage(centre(ia), y0 + 0.5 * w, false, width),
+                    is_wide,
+                ));
                 let x = centre(ia);
                 hdoors
                     .entry(ja + 1)
@@ -224,6 +257,18 @@ impl Family for Maze {
         }
         let mut unbounded = vec![false; n * n];
         for &(i, j, side) in &sides {
+            let (line, along) = match side {
+                0 => (0, i),
+                2 => (n, i),
+                1 => (n, j),
+                _ => (0, j),
+            };
+            let at = line as f64 * c + 0.5 * w;
+            passages.push(if side % 2 == 0 {
+                (door_passage(centre(along), at, false, wide), true)
+            } else {
+                (door_passage(at, centre(along), true, wide), true)
+            });
             match side {
                 0 => hdoors
                     .entry(0)
@@ -314,7 +359,7 @@ impl Family for Maze {
             FRAC_PI_2,
             Some("outside"),
         ));
-        assemble(
+        let mut scene = assemble(
             self.name(),
             params,
             Parts {
@@ -328,6 +373,149 @@ impl Family for Maze {
                 bounds_margin: 10.0 * r,
             },
             0.01 * r,
-        )
+        )?;
+        if let Some(width) = door_width(&scene, &passages, c, r) {
+            scene.designed_widths = maze_widths(&scene, width, r, c);
+        }
+        Ok(scene)
+    }
+}
+
+/// The wide doors' common ball-model width, when every wide door agrees and every narrow
+/// door blocks the ball model (see the module doc).
+fn door_width(
+    scene: &Scene,
+    passages: &[(StraightPassage, bool)],
+    pitch: f64,
+    r: f64,
+) -> Option<f64> {
+    // Obstacle discs bucketed by room pitch, so that each door looks at its neighbourhood.
+    let key = |p: &P2| ((p.x / pitch).floor() as i64, (p.y / pitch).floor() as i64);
+    let mut grid: BTreeMap<(i64, i64), Vec<Disc>> = BTreeMap::new();
+    for d in &scene.obstacles.discs {
+        grid.entry(key(&d.center())).or_default().push(*d);
+    }
+    let (mut lower, mut upper) = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut half = 0.0f64;
+    for (p, wide) in passages {
+        let (kx, ky) = key(&p.centre);
+        let near: Vec<Disc> = (kx - 1..=kx + 1)
+            .flat_map(|i| (ky - 1..=ky + 1).map(move |j| (i, j)))
+            .filter_map(|k| grid.get(&k))
+            .flatten()
+            .copied()
+            .collect();
+        let w = straight_passage(&near, p, r)?;
+        if *wide {
+            lower = lower.min(w.lower);
+            upper = upper.max(w.upper);
+            half = half.max(p.half_width);
+        } else if w.upper >= 0.0 {
+            return None;
+        }
+    }
+    let ok = lower.is_finite() && lower > 0.0 && upper - lower <= AGREE * half;
+    ok.then_some(lower)
+}
+
+/// The designed widths of a maze whose wide doors are `width` wide (ball model).
+fn maze_widths(scene: &Scene, width: f64, r: f64, pitch: f64) -> Vec<DesignedWidth> {
+    let ball = BallModel::new(scene);
+    let keeps = |name: &str| {
+        scene
+            .probe(name)
+            .is_some_and(|p| ball.signed_distance(&p.pose) > width)
+    };
+    let outside_keeps = scene
+        .probes
+        .iter()
+        .filter(|p| p.region.as_deref() == Some("outside"))
+        .all(|p| ball.signed_distance(&p.pose) > width);
+    let derivation = format!(
+        "bar along a wide door's axis: (t + r)/2 - r = {} plus the door faces' cover inset \
+         (measured on every wide door's discs); every path between rooms crosses a door, \
+         narrow doors block; polygons r/2",
+        0.52 * r
+    );
+    let dw = |a: &str, b: &str| DesignedWidth {
+        a: a.to_string(),
+        b: b.to_string(),
+        width,
+        polygon_width: Some(0.5 * r),
+        derivation: derivation.clone(),
+    };
+    let mut out = Vec::new();
+    for reg in &scene.truth.regions {
+        if reg.name == "outside" {
+            continue;
+        }
+        let (a, b) = (format!("{}-a", reg.name), format!("{}-b", reg.name));
+        let (pa, pb) = (scene.probe(&a), scene.probe(&b));
+        let (Some(pa), Some(pb)) = (pa, pb) else {
+            continue;
+        };
+        if !(keeps(&a) && keeps(&b)) {
+            continue;
+        }
+        // Different rooms: their centres are a room pitch apart, a room's probes 0.42 r.
+        let far = (pa.pose.x - pb.pose.x).hypot(pa.pose.y - pb.pose.y);
+        if far > 0.5 * pitch {
+            out.push(dw(&a, &b));
+        }
+        if !reg.bounded && outside_keeps {
+            out.push(dw(&reg.name, "infinity"));
+            out.push(dw(&reg.name, "outside"));
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::families::build_family;
+    use crate::geometry::Pose;
+    use crate::truth::planner::WitnessPlanner;
+    use crate::truth::Geometry;
+
+    #[test]
+    fn maze_states_the_wide_door_width() {
+        let s = build_family("maze:size=4,seed=0").unwrap();
+        assert!(!s.designed_widths.is_empty(), "{:?}", s.truth);
+        for w in &s.designed_widths {
+            // (t + r)/2 - r = 0.52 r plus an inset of about 1e-6 R.
+            assert!(w.width > 0.52 && w.width < 0.52 + 1e-5, "{w:?}");
+            assert_eq!(w.polygon_width, Some(0.5));
+        }
+        // A probe pair in different rooms, or an unbounded region's way out, is listed.
+        let planner = WitnessPlanner::new(&s, Geometry::Ball);
+        for w in &s.designed_widths {
+            for name in [&w.a, &w.b] {
+                if let Some(p) = s.probe(name) {
+                    assert!(planner.clearance(&p.pose) > w.width, "{name}");
+                }
+            }
+        }
+        // The bar along a wide door's axis, sliding through it: its smallest clearance (where
+        // its middle disc passes a face disc) is the width. Doors sit at the middle of walls;
+        // vertical wall line i, row j: door centre (i c + w/2, (j + 0.5) c + w/2).
+        let (c, wall) = (10.0 + 2.52, 2.52);
+        let width = s.designed_widths[0].width;
+        let mut found = false;
+        for i in 1..4 {
+            for j in 0..4 {
+                let (x, y) = (i as f64 * c + 0.5 * wall, (j as f64 + 0.5) * c + 0.5 * wall);
+                let worst = (0..=2520)
+                    .map(|k| planner.clearance(&Pose::new(x - 1.26 + 1e-3 * k as f64, y, 0.0)))
+                    .fold(f64::INFINITY, f64::min);
+                assert!(
+                    worst < 0.0 || worst >= width - 1e-12,
+                    "door at {x}, {y}: {worst}"
+                );
+                if (worst - width).abs() < 1e-6 {
+                    found = true;
+                }
+            }
+        }
+        assert!(found, "no wide vertical door with the stated clearance");
     }
 }

@@ -11,8 +11,9 @@ mod paper;
 mod ring;
 mod shapes;
 mod slot;
+mod widths;
 
-pub use corridor::{Corridor, KAPPA_MIN_FRAC};
+pub use corridor::{Corridor, KAPPA_MIN_FRAC, WIDTH_MAX_FRAC};
 pub use discfield::Discfield;
 pub use ladder::{ladder_bound, Ladder};
 pub use maze::Maze;

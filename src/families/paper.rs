@@ -47,6 +47,11 @@
 //! With `g12 = 6.15` the 1-2 passage opens at `eps = r - g12 / 2 = 0.385 r`: closed at
 //! 0.30, 0.33, 0.37 r (4 components), open at 0.40 and 0.43 r (3), as in Table I. The other
 //! passages (3) would need `eps > 0.7 r`.
+//!
+//! **No designed width is stated.** Every door is narrower than the bar's discs (diameter
+//! `2 r = 10 > 0.9 t`), so with a cover that keeps the walls the regions are disconnected for
+//! the ball model too: there is no passage width, only a proof of disconnection. Where a cover
+//! loses walls (`R = 15`, `R = 10`) the merged rooms' bottleneck is not a designed passage.
 
 use super::shapes::{assemble, probe, region, Bar, Parts};
 use super::{Family, FamilyParam, FamilyParams};

@@ -19,15 +19,27 @@
 //!   ring's inner radius, checked), aligns with an opening and slides out along its centre
 //!   line with clearance `(gap - t) / 2` on each side.
 //!
+//! **Designed width** (escapes only; `inside` - `infinity` and `inside` - `outside`, ball
+//! model; [`super::widths`]): the widest way out is through an opening along its centre
+//! line, which keeps `gap / 2 - r` plus the cover's inset of the face discs (measured on the
+//! scene's discs, the largest over the openings); no path keeps more, since every disc centre
+//! crosses a cross-section of some opening where both faces have a disc. Polygons:
+//! `(gap - t) / 2`. Stated only while it is below the clearance the inside probes keep on
+//! their way to the centre and while the bar turns there (the nearest wall disc minus the
+//! farthest object point from the ring's centre), and below the outside probes' clearance
+//! (from them the bar moves straight away from the ring, its clearance growing).
+//!
 //! Designed truth is given only outside the band `0.9 t <= gap <= 1.1 t`: inside it the probes
 //! at the centre carry no region and the truth lists only the outside (the designer claims
 //! nothing there). With the defaults (`gap = 1`, `r = 1`: `gap = 0.49 t`) the object is caged.
 
 use super::shapes::{annular_sector, assemble, probe, region, Bar, Parts};
+use super::widths::{straight_passage, PassageWidth, StraightPassage};
 use super::{Family, FamilyParam, FamilyParams};
+use crate::collision::BallModel;
 use crate::error::Result;
-use crate::geometry::{Polygon, P2};
-use crate::scene::Scene;
+use crate::geometry::{Polygon, P2, V2};
+use crate::scene::{DesignedWidth, Scene};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::f64::consts::{PI, TAU};
@@ -214,7 +226,7 @@ impl Family for Ring {
             probe("out-a", 0.0, far, 0.0, Some("outside")),
             probe("out-b", far, 0.0, 0.5 * PI, Some("outside")),
         ];
-        assemble(
+        let mut scene = assemble(
             self.name(),
             params,
             Parts {
@@ -228,6 +240,154 @@ impl Family for Ring {
                 bounds_margin: 2.0 * (far - outer),
             },
             0.01 * r,
-        )
+        )?;
+        if escapes {
+            let h = 0.5 * gap;
+            let (u0, u1) = (
+                (inner * inner - h * h).sqrt(),
+                (outer * outer - h * h).sqrt(),
+            );
+            let mut best: Option<PassageWidth> = None;
+            for k in 0..gaps {
+                let a = phase + TAU * k as f64 / gaps as f64;
+                let axis = V2::new(a.cos(), a.sin());
+                let passage = StraightPassage {
+                    centre: P2::origin() + axis * (0.5 * (u0 + u1)),
+                    axis,
+                    half_width: h,
+                    half_length: 0.5 * (u1 - u0),
+                };
+                let Some(w) = straight_passage(&scene.obstacles.discs, &passage, r) else {
+                    best = None;
+                    break;
+                };
+                // The widest way out: the largest over the openings, on both sides.
+                best = Some(match best {
+                    None => w,
+                    Some(b) => PassageWidth {
+                        lower: b.lower.max(w.lower),
+                        upper: b.upper.max(w.upper),
+                    },
+                });
+            }
+            if let Some(w) = best.and_then(|b| b.stated(h)) {
+                if let Some(dw) = escape_width(&scene, w, h, gap, t) {
+                    scene.designed_widths.extend(dw);
+                }
+            }
+        }
+        Ok(scene)
+    }
+}
+
+/// The ring's designed widths when the opening of width `w` is the bottleneck (see the
+/// module doc): below the inside probes' and the turning clearance, and the outside probes'.
+fn escape_width(scene: &Scene, w: f64, h: f64, gap: f64, t: f64) -> Option<Vec<DesignedWidth>> {
+    // Nearest wall disc boundary from the ring's centre.
+    let near = scene
+        .obstacles
+        .discs
+        .iter()
+        .map(|d| d.center().coords.norm() - d.r)
+        .fold(f64::INFINITY, f64::min);
+    // Farthest object point from the ring's centre at a pose (G at the centre when turning).
+    let reach = |pose: &crate::geometry::Pose| {
+        scene
+            .object
+            .discs_at(pose)
+            .iter()
+            .map(|d| d.center().coords.norm() + d.r)
+            .fold(0.0, f64::max)
+    };
+    let turning = near - reach(&crate::geometry::Pose::new(0.0, 0.0, 0.0));
+    let ball = BallModel::new(scene);
+    let mut inside = turning;
+    let mut outside = f64::INFINITY;
+    for p in &scene.probes {
+        match p.region.as_deref() {
+            // Clearance against the ring kept on the straight way to the centre (concave).
+            Some("inside") => inside = inside.min(near - reach(&p.pose)),
+            Some("outside") => outside = outside.min(ball.signed_distance(&p.pose)),
+            _ => {}
+        }
+    }
+    if !(w < inside && w < outside) {
+        return None;
+    }
+    let derivation = format!(
+        "bar along an opening's centre line: gap/2 - r = {} plus the face discs' cover inset \
+         {:.3e} (measured on the discs, widest opening; no path keeps more: both faces have a \
+         disc at a common cross-section); the inside keeps {inside:.4} >= it; polygons \
+         (gap - t)/2",
+        h - scene.object.discs.iter().map(|d| d.r).fold(0.0, f64::max),
+        w - (h - scene.object.discs.iter().map(|d| d.r).fold(0.0, f64::max)),
+    );
+    Some(
+        ["infinity", "outside"]
+            .iter()
+            .map(|b| DesignedWidth {
+                a: "inside".into(),
+                b: b.to_string(),
+                width: w,
+                polygon_width: Some(0.5 * (gap - t)),
+                derivation: derivation.clone(),
+            })
+            .collect(),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::families::build_family;
+    use crate::geometry::Pose;
+    use crate::truth::planner::WitnessPlanner;
+    use crate::truth::Geometry;
+
+    #[test]
+    fn escaping_ring_states_its_opening() {
+        // gap = 3, r = 1: gap/2 - r = 0.5 plus the inset.
+        let s = build_family("ring:gap=3").unwrap();
+        assert_eq!(s.designed_widths.len(), 2);
+        let w = &s.designed_widths[0];
+        assert_eq!((w.a.as_str(), w.b.as_str()), ("inside", "infinity"));
+        assert_eq!(s.designed_widths[1].b, "outside");
+        assert!(w.width - 0.5 > 0.0 && w.width - 0.5 < 1e-5, "{w:?}");
+        assert!((w.polygon_width.unwrap() - 0.48).abs() < 1e-12);
+        // Along the escape route (centre line of an opening, from the ring's centre to past
+        // the outer radius) the bar keeps at least the width; at the faces' middle exactly.
+        let planner = WitnessPlanner::new(&s, Geometry::Ball);
+        // The openings' directions, recomputed as the family draws them (seed 0, 2 gaps).
+        let phase = ChaCha8Rng::seed_from_u64(0).random::<f64>() * TAU / 2.0;
+        let mut best_route = f64::NEG_INFINITY;
+        for k in 0..2 {
+            let dir = phase + TAU * k as f64 / 2.0;
+            let worst = (0..=3000)
+                .map(|j| {
+                    let u = 12.0 * j as f64 / 3000.0;
+                    planner.clearance(&Pose::new(u * dir.cos(), u * dir.sin(), dir))
+                })
+                .fold(f64::INFINITY, f64::min);
+            best_route = best_route.max(worst);
+        }
+        assert!(best_route >= w.width - 1e-12, "{best_route} < {}", w.width);
+        // Sampled every 4e-3 along the route: the face discs are 0.25 apart, so the sampled
+        // minimum is within 1e-5 of the true one.
+        assert!(best_route <= w.width + 1e-5, "{best_route} > {}", w.width);
+        for p in &s.probes {
+            assert!(planner.clearance(&p.pose) > w.width, "{}", p.name);
+        }
+    }
+
+    #[test]
+    fn caged_and_ambiguous_rings_state_nothing() {
+        for spec in ["ring", "ring:gap=2.1", "ring:gaps=0", "ring:gap=5.5"] {
+            let s = build_family(spec).unwrap();
+            assert!(
+                s.designed_widths.is_empty(),
+                "{spec}: {:?}",
+                s.designed_widths
+            );
+        }
     }
 }

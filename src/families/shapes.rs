@@ -209,6 +209,7 @@ pub(crate) fn assemble(
         warnings,
         known_paths: vec![],
         queries: vec![],
+        designed_widths: vec![],
     };
     check_probes_free(&scene, probe_margin)?;
     Ok(scene)
@@ -244,6 +245,7 @@ pub(crate) fn discs_scene(
         warnings: Vec::new(),
         known_paths: vec![],
         queries: vec![],
+        designed_widths: vec![],
     }
 }
 

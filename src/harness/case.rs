@@ -28,6 +28,8 @@ pub struct SceneInstance {
     pub family: Option<String>,
     /// Given family parameters, seed included when derived.
     pub params: BTreeMap<String, String>,
+    /// Passages: the probe pairs to bound (empty: every pair).
+    pub pairs: Vec<[String; 2]>,
 }
 
 /// One method instance.
@@ -63,6 +65,8 @@ pub struct Case {
     pub threads: usize,
     pub volumes: bool,
     pub truth: bool,
+    /// Narrow-passage bounds of every run (the suite's `passages`).
+    pub passages: bool,
 }
 
 /// A seed from a text: FNV-1a 64 cut to 53 bits, so that it survives every integer type a
@@ -126,6 +130,7 @@ fn scene_instances(
                     spec: path.display().to_string(),
                     family: None,
                     params: BTreeMap::new(),
+                    pairs: entry.pairs.clone(),
                 },
                 format!("file={written}|{stem}"),
             )]
@@ -163,6 +168,7 @@ fn scene_instances(
                             spec,
                             family: Some(family.clone()),
                             params,
+                            pairs: entry.pairs.clone(),
                         },
                         format!("{canonical}|{label}"),
                     )
@@ -221,7 +227,7 @@ pub fn expand(suite: &Suite, registry: &Registry) -> Result<Vec<Case>> {
                     .method(&m.name)
                     .is_some_and(|x| x.parameters().iter().any(|p| p.key == "seed"));
                 for mut method in method_instances(m) {
-                    let canonical = format!(
+                    let mut canonical = format!(
                         "scene={canonical_scene};method={}:{};threads={};volumes={};seed={}",
                         method.name,
                         joined(&method.given, ","),
@@ -229,6 +235,15 @@ pub fn expand(suite: &Suite, registry: &Registry) -> Result<Vec<Case>> {
                         suite.volumes,
                         suite.seed
                     );
+                    // Passage pairs, when given, shape the results (other ids unchanged).
+                    if !scene.pairs.is_empty() {
+                        let pairs: Vec<String> = scene
+                            .pairs
+                            .iter()
+                            .map(|[a, b]| format!("{a}:{b}"))
+                            .collect();
+                        canonical.push_str(&format!(";pairs={}", pairs.join(",")));
+                    }
                     let hash = fnv1a64(canonical.as_bytes());
                     let mut readable = method.name.clone();
                     if !method.given.is_empty() {
@@ -265,6 +280,7 @@ pub fn expand(suite: &Suite, registry: &Registry) -> Result<Vec<Case>> {
                         threads: suite.threads,
                         volumes: suite.volumes,
                         truth: suite.truth,
+                        passages: suite.passages.is_some(),
                     });
                 }
             }

@@ -80,8 +80,12 @@ pub fn merge(inputs: &[PathBuf], out: &Path, force: bool) -> Result<MergeSummary
     agree(&metas)?;
     let mut all = Results::default();
     let mut owner: BTreeMap<String, PathBuf> = BTreeMap::new();
+    let mut passages: Vec<super::passages::PassageRow> = Vec::new();
+    let mut any_passages = false;
     for d in inputs {
         let r = Results::load(d)?;
+        any_passages |= d.join(super::passages::PASSAGES).exists();
+        passages.extend(super::passages::load_passages(d)?);
         for row in &r.runs {
             if let Some(other) = owner.get(&row.case_id) {
                 if other != d {
@@ -108,6 +112,7 @@ pub fn merge(inputs: &[PathBuf], out: &Path, force: bool) -> Result<MergeSummary
     all.runs.sort_by_key(|r| (r.case_index, r.repeat));
     all.pairs.sort_by_key(|r| (at(&r.case_id), r.repeat));
     all.components.sort_by_key(|r| (at(&r.case_id), r.repeat));
+    passages.sort_by_key(|r| (at(&r.case_id), r.repeat));
 
     if out.exists() {
         let non_empty = std::fs::read_dir(out)
@@ -128,6 +133,20 @@ pub fn merge(inputs: &[PathBuf], out: &Path, force: bool) -> Result<MergeSummary
         file: out.display().to_string(),
         err,
     })?;
+    let passages_file = out.join(super::passages::PASSAGES);
+    if any_passages {
+        rows::write_rows(
+            &passages_file,
+            &passages,
+            &rows::header_of(&super::passages::example_passage()),
+        )?;
+    } else if passages_file.exists() {
+        // A replaced folder (--force) keeps no passages rows of an earlier merge.
+        std::fs::remove_file(&passages_file).map_err(|err| Error::Io {
+            file: passages_file.display().to_string(),
+            err,
+        })?;
+    }
     all.write(out)?;
 
     let count = metas[0]

@@ -21,6 +21,7 @@
 pub mod case;
 pub mod compare;
 pub mod merge;
+pub mod passages;
 pub mod plot;
 pub mod rows;
 pub mod run;

@@ -8,7 +8,11 @@
 //! - `time-completeness`: completeness vs median time, one series per method;
 //! - `volume-refine`: the volume bounds' ratio upper / lower of each bounded component vs
 //!   `volume_refine`;
-//! - `volume-time`: the volume stage's and the build's median time vs `volume_refine`.
+//! - `volume-time`: the volume stage's and the build's median time vs `volume_refine`;
+//! - `passages`: the narrow-passage width intervals of `passages.csv` vs eps (runs with an
+//!   `eps_frac`): per scene and method, one pair (the first with a designed width), its upper
+//!   bound (solid) and lower bound (dashed, hollow markers), and the designed width as a grey
+//!   dashed line.
 
 use super::median;
 use super::rows::Results;
@@ -22,7 +26,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 /// The plot names `plot` knows.
-pub const NAMES: [&str; 7] = [
+pub const NAMES: [&str; 8] = [
     "time-eps",
     "components-eps",
     "volume-eps",
@@ -30,6 +34,7 @@ pub const NAMES: [&str; 7] = [
     "time-completeness",
     "volume-refine",
     "volume-time",
+    "passages",
 ];
 
 const PALETTE: [RGBColor; 8] = [
@@ -503,9 +508,120 @@ pub fn plot(name: &str, dir: &Path, out: &Path) -> Result<()> {
                 true,
             )
         }
+        "passages" => {
+            let rows = super::passages::load_passages(dir)?;
+            let series = passage_series(&r, &rows);
+            draw(
+                out,
+                "Narrow passages: width bounds vs eps",
+                eps_desc,
+                "passage width (clearance, scene units)",
+                &series,
+                true,
+            )
+        }
         other => Err(Error::Other(format!(
             "unknown plot `{other}` (known: {})",
             NAMES.join(", ")
         ))),
     }
+}
+
+/// The series of the `passages` plot (see the module doc).
+fn passage_series(r: &Results, rows: &[super::passages::PassageRow]) -> Vec<Series> {
+    // (scene, method without eps_frac) -> pair -> eps -> (lowers, uppers, designed).
+    type Cell = (Vec<f64>, Vec<f64>, Option<f64>);
+    type PerEps = BTreeMap<String, Cell>;
+    let mut groups: BTreeMap<(usize, String, String), (String, PerEps)> = BTreeMap::new();
+    let runs: BTreeMap<(&str, usize), &super::rows::RunRow> = r
+        .runs
+        .iter()
+        .filter(|x| x.ok())
+        .map(|x| ((x.case_id.as_str(), x.repeat), x))
+        .collect();
+    let with_designed = rows.iter().any(|p| p.designed_width.is_some());
+    for p in rows {
+        if with_designed && p.designed_width.is_none() {
+            continue;
+        }
+        let Some(run) = runs.get(&(p.case_id.as_str(), p.repeat)) else {
+            continue;
+        };
+        let Some(eps) = run.method_param("eps_frac") else {
+            continue;
+        };
+        let mut label = run.method.clone();
+        for (k, v) in super::rows::decode_params(&run.method_given) {
+            if k != "seed" && k != "eps_frac" {
+                label.push_str(&format!(" {k}={v}"));
+            }
+        }
+        let order = r
+            .runs
+            .iter()
+            .position(|x| x.scene_spec == run.scene_spec)
+            .unwrap_or(0);
+        let entry = groups
+            .entry((order, run.scene_spec.clone(), label))
+            .or_insert_with(|| (format!("{} - {}", p.a, p.b), BTreeMap::new()));
+        // One pair per group: the first met.
+        if entry.0 != format!("{} - {}", p.a, p.b) {
+            continue;
+        }
+        let cell = entry.1.entry(eps).or_insert((Vec::new(), Vec::new(), None));
+        if let Some(l) = p.width_lower {
+            cell.0.push(l);
+        }
+        if let Some(u) = p.width_upper {
+            cell.1.push(u);
+        }
+        cell.2 = p.designed_width.or(cell.2);
+    }
+    let mut series = Vec::new();
+    let mut designed_drawn: Vec<(String, u64)> = Vec::new();
+    for (k, ((_, scene, method), (pair, per_eps))) in groups.iter().enumerate() {
+        let color = PALETTE[k % PALETTE.len()];
+        let pts = |pick: &dyn Fn(&Cell) -> Option<f64>| -> Points {
+            let mut v: Points = per_eps
+                .iter()
+                .filter_map(|(e, c)| Some((f(e)?, pick(c)?)))
+                .collect();
+            v.sort_by(|a, b| a.0.total_cmp(&b.0));
+            v
+        };
+        let upper = pts(&|c| c.1.iter().copied().reduce(f64::max));
+        let lower = pts(&|c| c.0.iter().copied().reduce(f64::min));
+        let name = format!("{scene} {method} {pair}");
+        series.push(Series::line(format!("{name}: upper"), upper, color));
+        series.push(Series {
+            label: format!("{name}: lower"),
+            points: lower,
+            color,
+            line: true,
+            dashed: true,
+            marker: Some(Marker::Hollow),
+        });
+        let designed = per_eps.values().find_map(|c| c.2);
+        let xs: Vec<f64> = per_eps.keys().filter_map(|e| f(e)).collect();
+        if let (Some(d), Some(x0), Some(x1)) = (
+            designed,
+            xs.iter().copied().reduce(f64::min),
+            xs.iter().copied().reduce(f64::max),
+        ) {
+            // The designed width once per scene.
+            let key = (scene.clone(), d.to_bits());
+            if !designed_drawn.contains(&key) {
+                designed_drawn.push(key);
+                series.push(Series {
+                    label: format!("{scene}: designed"),
+                    points: vec![(x0, d), (x1.max(x0 + 1e-9), d)],
+                    color: RGBColor(120, 120, 120),
+                    line: true,
+                    dashed: true,
+                    marker: None,
+                });
+            }
+        }
+    }
+    series
 }

@@ -1,10 +1,10 @@
 //! Running a suite into a result folder.
 //!
 //! Every finished case (all its repeats) is appended to the CSVs and flushed at once, in the
-//! order `pairs.csv`, `components.csv`, `runs.csv`: a case counts as finished when all its
-//! rows are in `runs.csv`. `--resume` keeps exactly the finished cases (dropping the rows of
-//! a case cut by an interruption from all three files) and runs the rest, so no row is ever
-//! duplicated. A folder holding anything is never overwritten without `--force`, which
+//! order `passages.csv` (suites with `passages = true`), `pairs.csv`, `components.csv`,
+//! `runs.csv`: a case counts as finished when all its rows are in `runs.csv`. `--resume`
+//! keeps exactly the finished cases (dropping the rows of a case cut by an interruption from
+//! every file) and runs the rest, so no row is ever duplicated. A folder holding anything is never overwritten without `--force`, which
 //! removes only the harness's own files.
 //!
 //! Scheduling: a timed suite (the default) runs one case at a time, so a build is never
@@ -13,6 +13,7 @@
 //! scene spec and shared by all cases on them; scene building is not timed.
 
 use super::case::{expand, Case, Shard};
+use super::passages::{self as passage_rows, PassageRow, PASSAGES};
 use super::rows::{
     self, decode_params, encode_params, ComponentRow, Meta, PairRow, Results, RunRow, COMPONENTS,
     META, PAIRS, RUNS,
@@ -186,6 +187,7 @@ struct CaseOutput {
     runs: Vec<RunRow>,
     pairs: Vec<PairRow>,
     components: Vec<ComponentRow>,
+    passages: Vec<PassageRow>,
     failed: bool,
 }
 
@@ -224,6 +226,7 @@ fn error_output(case: &Case, suite: &Suite, message: &str) -> CaseOutput {
         runs,
         pairs: Vec::new(),
         components: Vec::new(),
+        passages: Vec::new(),
         failed: true,
     }
 }
@@ -269,6 +272,7 @@ fn run_case(case: &Case, suite: &Suite, ctx: &Context) -> CaseOutput {
         runs: Vec::new(),
         pairs: Vec::new(),
         components: Vec::new(),
+        passages: Vec::new(),
         failed: false,
     };
     for repeat in 0..case.repeats {
@@ -365,6 +369,28 @@ fn run_case(case: &Case, suite: &Suite, ctx: &Context) -> CaseOutput {
                 volume_upper: c.volume_upper,
             });
         }
+        if let (true, Some(settings)) = (case.passages, &suite.passages) {
+            let opts = crate::passages::PassageOptions {
+                method: case.method.name.clone(),
+                params: case.method.given.clone(),
+                pairs: (!case.scene.pairs.is_empty()).then(|| case.scene.pairs.clone()),
+                escape: settings.escape,
+                max_builds: settings.max_builds,
+                max_witnesses: settings.max_witnesses,
+                witness_time: settings.witness_time,
+                threads: case.threads,
+                seed: case.seed,
+                ..Default::default()
+            };
+            let report = passage_rows::check_pairs(&scene, &case.scene.pairs)
+                .and_then(|_| passage_rows::compute(&scene, &opts));
+            match report {
+                Ok(rep) => out
+                    .passages
+                    .extend(passage_rows::rows_of(&case.id, repeat, &rep)),
+                Err(e) => return error_output(case, suite, &format!("passages: {e}")),
+            }
+        }
         out.runs.push(r);
     }
     out
@@ -376,6 +402,8 @@ struct Sink {
     runs: csv::Writer<File>,
     pairs: csv::Writer<File>,
     components: csv::Writer<File>,
+    /// Only for suites with `passages = true`.
+    passages: Option<csv::Writer<File>>,
 }
 
 fn io_err(file: &Path, err: std::io::Error) -> Error {
@@ -402,8 +430,16 @@ fn appender(file: &Path, header: &[String]) -> Result<csv::Writer<File>> {
 }
 
 impl Sink {
-    fn open(dir: &Path) -> Result<Sink> {
+    fn open(dir: &Path, passages: bool) -> Result<Sink> {
         Ok(Sink {
+            passages: if passages {
+                Some(appender(
+                    &dir.join(PASSAGES),
+                    &rows::header_of(&passage_rows::example_passage()),
+                )?)
+            } else {
+                None
+            },
             dir: dir.to_path_buf(),
             runs: appender(&dir.join(RUNS), &rows::header_of(&rows::example_run()))?,
             pairs: appender(&dir.join(PAIRS), &rows::header_of(&rows::example_pair()))?,
@@ -426,6 +462,9 @@ impl Sink {
             }
             w.flush().map_err(|e| io_err(file, e))
         }
+        if let Some(w) = &mut self.passages {
+            put(w, &out.passages, &self.dir.join(PASSAGES))?;
+        }
         put(&mut self.pairs, &out.pairs, &self.dir.join(PAIRS))?;
         put(
             &mut self.components,
@@ -436,7 +475,7 @@ impl Sink {
     }
 }
 
-const OWN_FILES: [&str; 4] = [RUNS, PAIRS, COMPONENTS, META];
+const OWN_FILES: [&str; 5] = [RUNS, PAIRS, COMPONENTS, PASSAGES, META];
 
 /// Readies the folder; gives the ids of cases already finished (resume) and the old meta.
 fn prepare_folder(
@@ -529,6 +568,19 @@ fn prepare_folder(
         .into_iter()
         .filter(|r| finished.contains(&r.case_id))
         .collect();
+    let passages_file = dir.join(PASSAGES);
+    if passages_file.exists() {
+        let (rows, _) = rows::read_rows_lenient::<PassageRow>(&passages_file)?;
+        let rows: Vec<PassageRow> = rows
+            .into_iter()
+            .filter(|r| finished.contains(&r.case_id))
+            .collect();
+        rows::write_rows(
+            &passages_file,
+            &rows,
+            &rows::header_of(&passage_rows::example_passage()),
+        )?;
+    }
     Results {
         runs,
         pairs,
@@ -712,7 +764,7 @@ pub fn run_suite_with(opts: &RunOptions, registry: &Registry) -> Result<RunSumma
             .map(|c| (c.scene.spec.clone(), OnceLock::new()))
             .collect(),
     };
-    let mut sink = Sink::open(&opts.out)?;
+    let mut sink = Sink::open(&opts.out, suite.passages.is_some())?;
     let mut progress = Progress::new(opts.progress, pending.len());
     let mut runs_written = 0;
     let mut failed = 0;

@@ -12,12 +12,19 @@
 //! volumes = true             # compute volume bounds of bounded components (default true)
 //! timed = true               # true (default): cases run one at a time, so times are not
 //!                            # disturbed; false: cases run in parallel (times not comparable)
+//! passages = false           # also the narrow-passage width bounds of every run
+//!                            # (`passages.csv`, issue 15; default false), with:
+//! passages_escape = true     #   each probe's way out too (default true)
+//! passages_max_builds = 24   #   builds per pair of the bisection (default 24)
+//! passages_max_witnesses = 12  # witness searches per pair (default 12)
+//! passages_witness_time = 2.0  # seconds per witness search (default 2)
 //!
 //! [[scene]]                  # one or more
 //! family = "paper"           # a family (`cagebench scenes`), or instead:
 //! # file = "../ring.toml"    # a scene file, relative to the suite file (no params, no grid)
 //! params = { }               # fixed family parameters
 //! grid = { R = ["15", "10", "4"] }   # every combination of these values
+//! pairs = ["r1a:r2a"]        # passages: the probe pairs to bound (default: every pair)
 //!
 //! [[method]]                 # one or more
 //! name = "slice"
@@ -50,6 +57,11 @@ struct SuiteFile {
     threads: Option<i64>,
     volumes: Option<bool>,
     timed: Option<bool>,
+    passages: Option<bool>,
+    passages_escape: Option<bool>,
+    passages_max_builds: Option<i64>,
+    passages_max_witnesses: Option<i64>,
+    passages_witness_time: Option<f64>,
     #[serde(default)]
     scene: Vec<SceneFileEntry>,
     #[serde(default)]
@@ -65,6 +77,7 @@ struct SceneFileEntry {
     params: BTreeMap<String, toml::Value>,
     #[serde(default)]
     grid: BTreeMap<String, toml::Value>,
+    pairs: Option<Vec<String>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -95,6 +108,8 @@ pub struct SceneEntry {
     pub params: BTreeMap<String, String>,
     /// Grid keys in key order, values in the order written.
     pub grid: Vec<(String, Vec<String>)>,
+    /// Passages: the probe pairs to bound (empty: every pair).
+    pub pairs: Vec<[String; 2]>,
 }
 
 /// A validated `[[method]]` entry.
@@ -118,10 +133,21 @@ pub struct Suite {
     pub threads: usize,
     pub volumes: bool,
     pub timed: bool,
+    /// Narrow-passage bounds of every run (`passages = true`), with their settings.
+    pub passages: Option<PassageSettings>,
     pub scenes: Vec<SceneEntry>,
     pub methods: Vec<MethodEntry>,
     /// FNV-1a 64 of the file's bytes, as 16 hex digits.
     pub hash: String,
+}
+
+/// The suite's narrow-passage settings (see the module doc).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PassageSettings {
+    pub escape: bool,
+    pub max_builds: usize,
+    pub max_witnesses: usize,
+    pub witness_time: f64,
 }
 
 /// Reads and validates a suite file (syntax and shape, not the registry: see [`Suite::check`]).
@@ -187,6 +213,59 @@ pub fn parse_suite(text: &str, file: &str, base: &Path) -> Result<Suite> {
             0
         }
     };
+    let defaults = crate::passages::PassageOptions::default();
+    let mut count = |field: &str, v: Option<i64>, default: usize| match v {
+        None => default,
+        Some(k) if (1..=1000).contains(&k) => k as usize,
+        Some(k) => {
+            p.push(FieldProblem::new(field, k, "must be between 1 and 1000"));
+            default
+        }
+    };
+    let max_builds = count(
+        "passages_max_builds",
+        raw.passages_max_builds,
+        defaults.max_builds,
+    );
+    let max_witnesses = count(
+        "passages_max_witnesses",
+        raw.passages_max_witnesses,
+        defaults.max_witnesses,
+    );
+    let witness_time = match raw.passages_witness_time {
+        None => defaults.witness_time,
+        Some(t) if t.is_finite() && t > 0.0 && t <= 3600.0 => t,
+        Some(t) => {
+            p.push(FieldProblem::new(
+                "passages_witness_time",
+                t,
+                "must be a number of seconds in (0, 3600]",
+            ));
+            defaults.witness_time
+        }
+    };
+    let passages = raw.passages.unwrap_or(false);
+    if !passages {
+        for (field, given) in [
+            ("passages_escape", raw.passages_escape.is_some()),
+            ("passages_max_builds", raw.passages_max_builds.is_some()),
+            (
+                "passages_max_witnesses",
+                raw.passages_max_witnesses.is_some(),
+            ),
+            ("passages_witness_time", raw.passages_witness_time.is_some()),
+        ] {
+            if given {
+                p.push(FieldProblem::new(field, "given", "needs `passages = true`"));
+            }
+        }
+    }
+    let passages = passages.then(|| PassageSettings {
+        escape: raw.passages_escape.unwrap_or(true),
+        max_builds,
+        max_witnesses,
+        witness_time,
+    });
     if raw.scene.is_empty() {
         p.push(FieldProblem::new(
             "scene",
@@ -263,10 +342,32 @@ pub fn parse_suite(text: &str, file: &str, base: &Path) -> Result<Suite> {
         };
         let params = values_map(&s.params, &format!("{at}.params"), &mut p);
         let grid = grid_list(&s.grid, &format!("{at}.grid"), &params, &mut p);
+        let mut pairs = Vec::new();
+        for (j, item) in s.pairs.iter().flatten().enumerate() {
+            let field = format!("{at}.pairs[{j}]");
+            match item.split_once(':') {
+                Some((a, b)) if is_probe_name(a.trim()) && is_probe_name(b.trim()) => {
+                    pairs.push([a.trim().to_string(), b.trim().to_string()])
+                }
+                _ => p.push(FieldProblem::new(
+                    field,
+                    format!("{item:?}"),
+                    "expected a probe pair `a:b`",
+                )),
+            }
+        }
+        if !pairs.is_empty() && passages.is_none() {
+            p.push(FieldProblem::new(
+                format!("{at}.pairs"),
+                "given",
+                "needs `passages = true`",
+            ));
+        }
         scenes.push(SceneEntry {
             source,
             params,
             grid,
+            pairs,
         });
     }
 
@@ -305,6 +406,7 @@ pub fn parse_suite(text: &str, file: &str, base: &Path) -> Result<Suite> {
         threads,
         volumes: raw.volumes.unwrap_or(true),
         timed: raw.timed.unwrap_or(true),
+        passages,
         scenes,
         methods,
         hash: format!("{:016x}", fnv1a64(text.as_bytes())),
@@ -386,6 +488,10 @@ impl Suite {
             })
         }
     }
+}
+
+fn is_probe_name(s: &str) -> bool {
+    !s.is_empty() && !s.contains([',', ';', '=', ':', '%']) && !s.chars().any(char::is_whitespace)
 }
 
 fn is_word(s: &str) -> bool {

@@ -9,7 +9,11 @@
 //! - `methods`: every scene x method: components found and true, completeness, soundness
 //!   violations, median total time, volume bounds;
 //! - `delta`: the delta-completeness sweep: margin `kappa` x eps, whether the passage was
-//!   proved to separate the regions, against the theory's line (METHOD.md section 3).
+//!   proved to separate the regions, against the theory's line (METHOD.md section 3);
+//! - `passages`: the narrow-passage width intervals of `passages.csv` (issue 15): per case
+//!   and pair the certified `[width_lower, width_upper]` (over the repeats, the smallest lower
+//!   and the largest upper), the designed width, whether the interval holds it, the upper
+//!   bound over the designed width, the bottleneck and the median time.
 //!
 //! A table is a value ([`Table`]) rendered as markdown, LaTeX or CSV.
 
@@ -28,7 +32,7 @@ pub enum Format {
 }
 
 /// The table names `table` knows.
-pub const NAMES: [&str; 5] = ["table1", "table2", "methods", "delta", "volume"];
+pub const NAMES: [&str; 6] = ["table1", "table2", "methods", "delta", "volume", "passages"];
 
 /// A rendered-agnostic table.
 #[derive(Clone, Debug, PartialEq)]
@@ -114,7 +118,20 @@ impl Table {
 /// Renders the named table of a result folder.
 pub fn table(name: &str, dir: &Path, format: Format) -> Result<String> {
     let results = Results::load(dir)?;
-    let tables = tables(name, &results)?;
+    let tables = if name == "passages" {
+        let rows = super::passages::load_passages(dir)?;
+        let t = passages(&results, &rows);
+        if t.rows.is_empty() {
+            return Err(Error::Other(format!(
+                "table `passages`: {} has no passages.csv rows of its runs (run a suite with \
+                 `passages = true`)",
+                dir.display()
+            )));
+        }
+        vec![t]
+    } else {
+        tables(name, &results)?
+    };
     let sep = if format == Format::Csv { "\n" } else { "\n\n" };
     Ok(tables
         .iter()
@@ -131,6 +148,12 @@ pub fn tables(name: &str, r: &Results) -> Result<Vec<Table>> {
         "methods" => vec![methods(r)],
         "delta" => delta(r),
         "volume" => volume(r),
+        "passages" => {
+            return Err(Error::Other(
+                "table `passages` reads passages.csv: use `table` with the result folder"
+                    .to_string(),
+            ))
+        }
         other => {
             return Err(Error::Other(format!(
                 "unknown table `{other}` (known: {})",
@@ -806,6 +829,122 @@ fn delta(r: &Results) -> Vec<Table> {
             }
         })
         .collect()
+}
+
+/// Text of an optional width.
+fn fmt_opt(x: Option<f64>) -> String {
+    x.map(fmt_sig).unwrap_or_else(|| "-".to_string())
+}
+
+/// The `passages` table: one row per case and pair of `passages.csv` (see the module doc).
+pub fn passages(r: &Results, rows: &[super::passages::PassageRow]) -> Table {
+    use super::passages::holds_designed;
+    let cases = by_case(r);
+    let mut out = Vec::new();
+    for case in &cases {
+        let mine: Vec<&super::passages::PassageRow> = rows
+            .iter()
+            .filter(|p| p.case_id == case.first.case_id)
+            .collect();
+        // Pairs in their first appearance order.
+        let mut order: Vec<(&str, &str)> = Vec::new();
+        for p in &mine {
+            if !order.contains(&(p.a.as_str(), p.b.as_str())) {
+                order.push((p.a.as_str(), p.b.as_str()));
+            }
+        }
+        for (a, b) in order {
+            let reps: Vec<&&super::passages::PassageRow> =
+                mine.iter().filter(|p| p.a == a && p.b == b).collect();
+            let first = reps[0];
+            let status = if reps.iter().all(|p| p.status == first.status) {
+                first.status.clone()
+            } else {
+                "mixed".to_string()
+            };
+            // Over the repeats: the weakest claims (smallest lower, largest upper).
+            let lower = if reps.iter().all(|p| p.width_lower.is_some()) {
+                reps.iter().filter_map(|p| p.width_lower).reduce(f64::min)
+            } else {
+                None
+            };
+            let upper = reps.iter().filter_map(|p| p.width_upper).reduce(f64::max);
+            let designed = first.designed_width;
+            let combined = super::passages::PassageRow {
+                width_lower: lower,
+                width_upper: upper,
+                ..(*first).clone()
+            };
+            let holds = match holds_designed(&combined) {
+                Some(true) => "yes",
+                Some(false) => "NO",
+                None => "-",
+            };
+            let ratio = match (upper, designed) {
+                (Some(u), Some(d)) if d > 0.0 => format!("{:.3}", u / d),
+                _ => "-".to_string(),
+            };
+            let bottleneck = match (
+                first.bottleneck_x,
+                first.bottleneck_y,
+                first.bottleneck_theta,
+            ) {
+                (Some(x), Some(y), Some(t)) => format!(
+                    "{}({}, {}, {:.3} rad)",
+                    first
+                        .bottleneck_slice
+                        .map(|k| format!("slice {k} "))
+                        .unwrap_or_default(),
+                    fmt_sig(x),
+                    fmt_sig(y),
+                    t
+                ),
+                _ => "-".to_string(),
+            };
+            let times: Vec<f64> = reps.iter().map(|p| p.time_ms).collect();
+            out.push(vec![
+                case.first.scene_spec.clone(),
+                case.first.method_label(),
+                format!("{a} - {b}"),
+                status,
+                format!("[{}, {}]", fmt_opt(lower), fmt_opt(upper)),
+                fmt_opt(designed),
+                holds.to_string(),
+                ratio,
+                bottleneck,
+                median(&times)
+                    .map(fmt_ms)
+                    .unwrap_or_else(|| "-".to_string()),
+            ]);
+        }
+    }
+    Table {
+        title: "Narrow passages: certified width intervals".to_string(),
+        header: [
+            "scene",
+            "method",
+            "pair",
+            "status",
+            "[lower, upper]",
+            "designed",
+            "holds",
+            "upper / designed",
+            "bottleneck",
+            "time (ms)",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect(),
+        rows: out,
+        notes: vec![
+            "Widths are clearances (scene length units) of the ball model: the largest \
+             clearance a path between the pair keeps; `infinity` is the way out."
+                .to_string(),
+            "holds: lower <= designed <= upper (an unknown lower bound, `-`, counts as 0); \
+             over the repeats the smallest lower and the largest upper are shown."
+                .to_string(),
+        ],
+    }
 }
 
 #[cfg(test)]

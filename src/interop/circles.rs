@@ -251,6 +251,7 @@ pub fn load_circles(path: &Path, cover: CoverRadii) -> Result<Scene> {
         warnings: vec![],
         known_paths: vec![],
         queries: pairs,
+        designed_widths: vec![],
     })
 }
 

@@ -513,6 +513,7 @@ pub fn load_scene_json(text: &str, file: &str) -> Result<Scene> {
         warnings,
         known_paths,
         queries,
+        designed_widths: vec![],
     })
 }
 

@@ -942,6 +942,7 @@ pub fn load_ompl_problem(path: &Path, cover: impl Into<CoverRadii>) -> Result<Om
         warnings,
         known_paths,
         queries: vec![],
+        designed_widths: vec![],
     };
     Ok(OmplProblem {
         scene,

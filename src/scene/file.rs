@@ -436,6 +436,7 @@ impl SceneFile {
             warnings,
             known_paths: vec![],
             queries: self.queries.clone(),
+            designed_widths: vec![],
         })
     }
 }

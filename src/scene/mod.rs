@@ -346,6 +346,26 @@ impl DesignedTruth {
     }
 }
 
+/// The designed width of a passage (METHOD.md section 3, "Narrow passages"): the largest
+/// clearance any path between `a` and `b` keeps, for the **ball model** (the obstacle discs
+/// against the object discs, "Clearance of a pose"). `a` and `b` name designed regions or
+/// probes; `b` is `"infinity"` for the way out. A family states a width only where its
+/// derivation is sure (the bottleneck is the designed passage, and every probe of the
+/// regions reaches the passage with more clearance than the width).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DesignedWidth {
+    pub a: String,
+    pub b: String,
+    /// The ball-model width.
+    pub width: f64,
+    /// The width for the polygons (object polygon against obstacle polygons), where it
+    /// differs from `width`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub polygon_width: Option<f64>,
+    /// How the width is derived, in one line.
+    pub derivation: String,
+}
+
 /// A path between two probes that came with the scene (e.g. the `.path` solution an OMPL.app
 /// problem ships), as poses of G. It is a claim, not a fact: the truth table checks it for each
 /// geometry with the independent checker and uses it only where it passes.
@@ -397,6 +417,9 @@ pub struct Scene {
     /// and lists only these pairs, so the score counts only them.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub queries: Vec<[String; 2]>,
+    /// Designed passage widths between regions or probes ([`DesignedWidth`]).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub designed_widths: Vec<DesignedWidth>,
 }
 
 impl Scene {
@@ -439,6 +462,7 @@ impl Scene {
             warnings: vec![],
             known_paths: vec![],
             queries: vec![],
+            designed_widths: vec![],
         }
     }
 

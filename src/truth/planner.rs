@@ -728,6 +728,7 @@ mod tests {
             warnings: vec![],
             known_paths: vec![],
             queries: vec![],
+            designed_widths: vec![],
         }
     }
 
