@@ -214,10 +214,15 @@ pub fn narrowest(report: &PassagesReport) -> Option<&PairWidth> {
         .map(|(_, p)| p)
 }
 
-/// Whether a row's interval holds its designed width (`None` without both): the check
-/// `width_lower <= designed <= width_upper` (an unknown lower bound counts as 0).
+/// Whether a row's interval holds its designed width (`None` without a designed width or an
+/// interval): the check `width_lower <= designed <= width_upper` (an unknown lower bound
+/// counts as 0). A pair certified `disconnected` that has a designed (positive) width fails
+/// it: the claim contradicts the designer.
 pub fn holds_designed(row: &PassageRow) -> Option<bool> {
     let d = row.designed_width?;
+    if row.status == status_word(PairStatus::Disconnected) {
+        return Some(d <= 0.0);
+    }
     let up = row.width_upper?;
     Some(row.width_lower.unwrap_or(0.0) <= d && d <= up)
 }
@@ -319,6 +324,15 @@ mod tests {
         assert_eq!(rows[2].bottleneck_x, None);
         assert_eq!(holds_designed(&rows[0]), Some(true));
         assert_eq!(holds_designed(&rows[1]), None);
+        // A certified disconnection of a pair with a designed width (left-b and right-b are
+        // in the regions left and right) contradicts it; without one it says nothing.
+        assert_eq!(rows[2].designed_width, Some(s.designed_widths[0].width));
+        assert_eq!(holds_designed(&rows[2]), Some(false));
+        let plain = PassageRow {
+            designed_width: None,
+            ..rows[2].clone()
+        };
+        assert_eq!(holds_designed(&plain), None);
         assert_eq!(narrowest(&report).unwrap().b, "right-a");
     }
 }
