@@ -380,8 +380,8 @@ fn shipped_suite_end_to_end_with_resume() {
         );
         assert_ne!(holds_designed(r), Some(false), "{r:?}");
     }
-    // Corridor: 5 kappas x 4 methods x 2 pairs; paper: 4 methods x 3 pairs.
-    assert_eq!(rows.len(), 5 * 4 * 2 + 4 * 3);
+    // Corridor: 5 kappas x 4 methods x 1 pair; paper: 4 methods x 3 pairs.
+    assert_eq!(rows.len(), 5 * 4 + 4 * 3);
     table("passages", &out, Format::Markdown).unwrap();
     cagebench::harness::plot::plot("passages", &out, &out.join("p.svg")).unwrap();
 }
