@@ -132,3 +132,89 @@ fn filtration_matches_rebuilds_on_rings_and_the_paper() {
 fn filtration_matches_rebuilds_on_a_maze() {
     assert!(check_scene("maze:size=3,seed=2", 24) >= 1);
 }
+
+/// The shipped suite's scenes and slice settings (kept in step with the file below).
+const SUITE: &str = include_str!("../scenarios/suites/passages.toml");
+const SUITE_KAPPAS: [&str; 5] = ["0.25", "0.5", "1", "1.5", "2"];
+
+/// On every scene of `scenarios/suites/passages.toml`, at the suite's default pruning and
+/// both of its eps values: the one-build filtration's bound for each probe pair and way out
+/// lies in the final bracket of the bisection by rebuilds with `grow`
+/// (`[not_proved_below, width_upper]`, to its tolerance), and "never connected" is exactly
+/// "proved at grow = 0".
+#[test]
+fn filtration_agrees_with_bisection_by_rebuilds_on_the_suite() {
+    assert!(
+        SUITE.contains(r#"grid = { kappa = ["0.25", "0.5", "1", "1.5", "2"] }"#)
+            && SUITE.contains(r#"params = { R = "4" }"#)
+            && SUITE.contains(r#"grid = { eps_frac = ["0.05", "0.30"] }"#),
+        "the suite changed: update this test's scenes"
+    );
+    let mut specs: Vec<String> = SUITE_KAPPAS
+        .iter()
+        .map(|k| format!("corridor:kappa={k}"))
+        .collect();
+    specs.push("paper:R=4".into());
+    let rel_tol = 2e-3;
+    let mut compared = 0;
+    for spec in &specs {
+        let scene = load_scene(spec).unwrap();
+        let poses: Vec<Pose> = scene.probes.iter().map(|p| p.pose).collect();
+        let n = poses.len();
+        // The corridor's crossing and the paper's doors and ways out.
+        let pairs: Vec<(usize, Option<usize>)> = if spec.starts_with("corridor") {
+            vec![(0, Some(2))]
+        } else {
+            vec![
+                (0, Some(2)),
+                (2, Some(4)),
+                (4, Some(6)),
+                (6, None),
+                (7, None),
+                (0, None),
+            ]
+        };
+        for eps in ["0.05", "0.30"] {
+            let g = given(&[("eps_frac", eps)]);
+            let (sol, f) = SlicePrepared::new(&scene, &g)
+                .unwrap()
+                .build_with_filtration(1)
+                .unwrap();
+            let w = f.widths(&sol, &poses);
+            for &(a, b) in &pairs {
+                let cap = match b {
+                    Some(b) => w.clearance[a].min(w.clearance[b]),
+                    None => w.clearance[a],
+                };
+                let u = cagebench::passages::bisect::upper_by_bisection(
+                    &scene,
+                    "slice",
+                    &g,
+                    &poses[a],
+                    b.map(|b| &poses[b]),
+                    cap,
+                    rel_tol,
+                    40,
+                    1,
+                )
+                .unwrap();
+                let what = format!("{spec} eps {eps}: {a} - {b:?}");
+                match w.bound[a][b.unwrap_or(n)] {
+                    None => assert!(u.proved_at_zero, "{what}: filtration never connects, {u:?}"),
+                    Some((t, _)) => {
+                        assert!(!u.proved_at_zero, "{what}: filtration {t}, {u:?}");
+                        let slack = rel_tol * cap + 1e-6;
+                        assert!(
+                            t >= u.not_proved_below - slack && t <= u.width_upper + slack,
+                            "{what}: filtration {t}, bisection bracket [{}, {}]",
+                            u.not_proved_below,
+                            u.width_upper
+                        );
+                        compared += 1;
+                    }
+                }
+            }
+        }
+    }
+    assert!(compared >= 12, "{compared}");
+}

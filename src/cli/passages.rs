@@ -94,7 +94,7 @@ pub fn pair_line(p: &PairWidth) -> String {
                 None => String::new(),
             };
             format!(
-                "{head}  [{}, {}]{designed}{bottleneck}  ({} upper, {:.1} ms)",
+                "{head}  [{}, {}]{designed}{bottleneck}  (upper: {}; this pair {:.1} ms)",
                 num(p.width_lower),
                 num(p.width_upper),
                 p.upper_source,

@@ -110,21 +110,9 @@ pub fn fill_designed(scene: &Scene, report: &mut PassagesReport) {
 
 /// The narrow-passage bounds of a scene, designed widths filled in.
 pub fn compute(scene: &Scene, opts: &PassageOptions) -> Result<PassagesReport> {
-    let mut report = temporary_compute_until_merge(scene, opts)?;
+    let mut report = crate::passages::compute(scene, opts)?;
     fill_designed(scene, &mut report);
     Ok(report)
-}
-
-/// TEMPORARY, branch `passharness` only: stands in for `crate::passages::compute(scene,
-/// opts)`, which lands on main with the lead's part of issue 15. At the merge the call in
-/// [`compute`] becomes `crate::passages::compute(scene, opts)?` and this function goes. It
-/// computes nothing and says so.
-fn temporary_compute_until_merge(scene: &Scene, opts: &PassageOptions) -> Result<PassagesReport> {
-    Err(Error::Other(format!(
-        "passages on `{}` with method `{}`: crate::passages::compute is not merged into this \
-         build yet",
-        scene.name, opts.method
-    )))
 }
 
 /// The pairs of `--pairs a:b,c:d` (or a suite's `pairs`), checked against the scene's
