@@ -36,6 +36,11 @@ pub struct PassagesArgs {
     /// Slice method: bisection by repeated builds instead of the one-build filtration.
     #[arg(long)]
     pub bisection: bool,
+    /// Geometry the lower bound's witnesses are checked against: `ball` (default; the
+    /// interval is then the ball model's) or `polygons` (the lower bound then holds for the
+    /// real geometry too).
+    #[arg(long, value_name = "GEOMETRY")]
+    pub lower_geometry: Option<String>,
 }
 
 /// The options of a `passages` command line, checked against the scene.
@@ -55,10 +60,17 @@ pub fn options(a: &PassagesArgs, scene: &Scene) -> Result<PassageOptions> {
             a.method.method
         );
     }
+    let lower_geometry = match &a.lower_geometry {
+        Some(g) => g
+            .parse()
+            .map_err(|e| anyhow::anyhow!("--lower-geometry: {e}"))?,
+        None => crate::truth::Geometry::Ball,
+    };
     Ok(PassageOptions {
         method: a.method.method.clone(),
         params,
         pairs,
+        lower_geometry,
         escape: a.escape,
         force_bisection: a.bisection,
         threads: a.method.threads()?,
