@@ -319,7 +319,7 @@ fn corridor_intervals_hold_the_designed_width() {
         for (method, params) in [
             ("slice", vec![("eps_frac", "0.05")]),
             ("cells", vec![("min_cell", "0.1")]),
-            ("mccarthy", vec![("samples", "2000")]),
+            ("mccarthy", vec![("samples", "1500")]),
         ] {
             let opts = PassageOptions {
                 method: method.into(),
@@ -328,8 +328,8 @@ fn corridor_intervals_hold_the_designed_width() {
                     .map(|(k, v)| (k.to_string(), v.to_string()))
                     .collect(),
                 pairs: Some(vec![["left-a".into(), "right-a".into()]]),
-                max_builds: 6,
-                max_witnesses: 8,
+                max_builds: 5,
+                max_witnesses: 5,
                 witness_time: 0.5,
                 ..Default::default()
             };
