@@ -418,3 +418,60 @@ fn paper_json_has_every_pair_and_way_out_and_an_svg() {
         .unwrap()
         .contains("narrowest passage"));
 }
+
+/// A grown build cannot be scored against the truth (its witnesses are for the object as
+/// given) and passages grow the object themselves: `grow` is refused there, in suites and on
+/// the command line; `witness --clearance` finds a path below the corridor's width and none
+/// above it.
+#[test]
+fn grow_is_refused_where_it_would_misreport_and_witness_takes_a_clearance() {
+    let grown = SUITE.replace(
+        "name = \"slice\"",
+        "name = \"slice\"\nparams = { grow = \"0.2\" }",
+    );
+    let s = parse_suite(&grown, "s.toml", Path::new(".")).unwrap();
+    let e = expand(&s, &Registry::standard()).unwrap_err().to_string();
+    assert!(
+        e.contains("s.toml") && e.contains("grow") && e.contains("0.2"),
+        "{e}"
+    );
+    let truth = "name = \"t\"\ntruth = true\n[[scene]]\nfamily = \"corridor\"\n[[method]]\nname = \"cells\"\nparams = { grow = \"0.1\" }\n";
+    let s = parse_suite(truth, "t.toml", Path::new(".")).unwrap();
+    let e = expand(&s, &Registry::standard()).unwrap_err().to_string();
+    assert!(e.contains("t.toml") && e.contains("truth = true"), "{e}");
+    // grow = 0 is the object as given: accepted.
+    let zero = truth.replace("0.1", "0");
+    let s = parse_suite(&zero, "t.toml", Path::new(".")).unwrap();
+    assert!(expand(&s, &Registry::standard()).is_ok());
+    let (code, _, err) = run(&["solve", "corridor:kappa=1", "--set", "grow=0.3", "--truth"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--truth") && err.contains("grow=0.3"), "{err}");
+    // The corridor's ball-model width at kappa = 1 is 0.52.
+    let w = |c: &str| {
+        run(&[
+            "witness",
+            "corridor:kappa=1",
+            "--from",
+            "6,6,0",
+            "--to",
+            "28,6,0",
+            "--geometry",
+            "ball",
+            "--max-time",
+            "2",
+            "--clearance",
+            c,
+            "--json",
+        ])
+    };
+    let (code, out, err) = w("0.5");
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["checked"], true, "{out}");
+    let (_, out, _) = w("0.53");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["checked"], false, "{out}");
+    let (code, _, err) = w("-1");
+    assert_eq!(code, 2);
+    assert!(err.contains("--clearance"), "{err}");
+}

@@ -54,6 +54,15 @@ pub struct WitnessArgs {
     /// `ball` or `polygons` (default: polygons where the scene has them, else ball).
     #[arg(long)]
     pub geometry: Option<String>,
+    /// Clearance delta: the path must keep clearance above it all along (the object grown by
+    /// delta; a checked path proves the passage is wider than delta).
+    #[arg(
+        long,
+        default_value_t = 0.0,
+        value_name = "DELTA",
+        allow_hyphen_values = true
+    )]
+    pub clearance: f64,
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Wall-time budget of the search, in seconds.
@@ -96,6 +105,19 @@ pub fn solve(a: &SolveArgs, out: &mut String) -> Result<i32> {
     let mut s = load_scene(&a.scene)?;
     if let Some(p) = &a.pairs {
         s.queries = crate::interop::parse_pairs(p, &s)?;
+    }
+    if let Some(g) = given
+        .get("grow")
+        .filter(|g| g.trim().parse::<f64>().is_ok_and(|x| x != 0.0))
+    {
+        if a.truth {
+            bail!(
+                "--truth with --set grow={g}: the truth table's witnesses are for the object as \
+                 given, so a build for the grown object cannot be scored against them (a true \
+                 certificate would count as a violation); leave out --truth, or use \
+                 `cagebench passages` for passage widths"
+            );
+        }
     }
     let m = method(&a.method.method)?;
     let opts = SolveOptions {
@@ -235,7 +257,11 @@ pub fn witness(a: &WitnessArgs, out: &mut String) -> Result<i32> {
         None if s.has_polygons() => Geometry::Polygons,
         None => Geometry::Ball,
     };
+    if !(a.clearance.is_finite() && a.clearance >= 0.0) {
+        bail!("--clearance {}: must be a finite number >= 0", a.clearance);
+    }
     let wopts = WitnessOptions::default()
+        .with_clearance(a.clearance)
         .with_seed(a.seed)
         .with_max_time(a.max_time)
         .with_max_iterations(a.max_iterations);

@@ -266,6 +266,30 @@ pub fn expand(suite: &Suite, registry: &Registry) -> Result<Vec<Case>> {
                             )],
                         });
                     }
+                    if suite.truth || suite.passages.is_some() {
+                        if let Some(g) = method
+                            .given
+                            .get("grow")
+                            .filter(|g| !g.trim().parse::<f64>().is_ok_and(|x| x == 0.0))
+                        {
+                            // Truth witnesses are for the object as given, and passages set
+                            // grow themselves: a grown build fits neither.
+                            return Err(Error::Invalid {
+                                file: suite.file.clone(),
+                                problems: vec![FieldProblem::new(
+                                    format!("method `{}`: grow", method.name),
+                                    g,
+                                    if suite.passages.is_some() {
+                                        "passages = true grows the object itself; leave grow out"
+                                    } else {
+                                        "truth = true scores against witnesses for the object as \
+                                         given, not the grown one; set truth = false (or use \
+                                         passages = true for widths)"
+                                    },
+                                )],
+                            });
+                        }
+                    }
                     let seed = derived_seed(&format!("case/{id}"));
                     if method_has_seed && !method.given.contains_key("seed") {
                         method.given.insert("seed".to_string(), seed.to_string());
