@@ -591,15 +591,7 @@ impl Filtration {
         for (&(k, l), js) in pairs.iter().zip(joins) {
             let nk = free[k].triangles.len() as u32;
             let nl = free[l].triangles.len() as u32;
-            let g = |x: u32| {
-                if x == nk + nl {
-                    total
-                } else if x < nk {
-                    offsets[k] + x as usize
-                } else {
-                    offsets[l] + (x - nk) as usize
-                }
-            };
+            let g = |x: u32| super::graph::pair_to_global(x, nk, nl, offsets[k], offsets[l], total);
             edges.extend(js.into_iter().map(|j| GEdge {
                 a: g(j.a),
                 b: g(j.b),

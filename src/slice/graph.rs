@@ -489,6 +489,25 @@ impl Local {
     }
 }
 
+/// The global index of a local vertex of a pair of adjacent slices (`0..nk` slice k's,
+/// `nk..nk + nl` slice l's, `nk + nl` infinity), given each slice's global offset.
+pub(crate) fn pair_to_global(
+    x: u32,
+    nk: u32,
+    nl: u32,
+    off_k: usize,
+    off_l: usize,
+    inf: usize,
+) -> usize {
+    if x == nk + nl {
+        inf
+    } else if x < nk {
+        off_k + x as usize
+    } else {
+        off_l + (x - nk) as usize
+    }
+}
+
 /// Overlaps between the components of two adjacent slices `k` and `l`: the joins found, as
 /// pairs of local vertex ids where `0..n_k` are slice k's components, `n_k..n_k + n_l` slice
 /// l's, and `n_k + n_l` is infinity. Pairs already joined (through earlier joins of this pair

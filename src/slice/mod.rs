@@ -539,15 +539,8 @@ impl SlicePrepared {
                 .map(|&(k, l)| {
                     let nk = slices[k].n_comps;
                     let nl = slices[l].n_comps;
-                    let to_global = |v: u32| {
-                        if v == nk + nl {
-                            inf
-                        } else if v < nk {
-                            offsets[k] + v as usize
-                        } else {
-                            offsets[l] + (v - nk) as usize
-                        }
-                    };
+                    let to_global =
+                        |v: u32| graph::pair_to_global(v, nk, nl, offsets[k], offsets[l], inf);
                     graph::slice_pair_joins(&slices[k], &slices[l], &trees[l])
                         .into_iter()
                         .map(|(a, b)| (to_global(a), to_global(b)))
