@@ -128,6 +128,8 @@ pub fn report_text(r: &PassagesReport) -> String {
         r.method,
         r.builds
     );
+    let settings: Vec<String> = r.settings.iter().map(|(k, v)| format!("{k}={v}")).collect();
+    outln!(out, "  settings: {}", settings.join(" "));
     for p in &r.pairs {
         outln!(out, "  {}", pair_line(p));
     }

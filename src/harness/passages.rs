@@ -285,6 +285,7 @@ mod tests {
             scene: s.name.clone(),
             method: "slice".into(),
             params: Default::default(),
+            settings: Default::default(),
             pairs: vec![
                 pair("left-a", "right-a", Some(0.5), Some(0.53)),
                 pair("left-a", "left-b", None, Some(1.4)),

@@ -127,6 +127,9 @@ pub struct PassagesReport {
     pub method: String,
     /// The method's resolved parameters (at grow = 0).
     pub params: Params,
+    /// The passages run's own settings (tolerance, budgets, lower-bound geometry, seed).
+    #[serde(default)]
+    pub settings: Params,
     pub pairs: Vec<PairWidth>,
     /// Builds made for the upper bounds (1 for the filtration).
     pub builds: usize,
@@ -314,10 +317,38 @@ pub fn compute(scene: &Scene, opts: &PassageOptions) -> Result<PassagesReport> {
         row.time_ms += t.elapsed().as_secs_f64() * 1e3;
     }
     let lower_ms = tl.elapsed().as_secs_f64() * 1e3;
+    use crate::method::ParamValue;
+    let mut settings = Params::new();
+    settings.insert("rel_tol".into(), ParamValue::Float(opts.rel_tol));
+    settings.insert("max_builds".into(), ParamValue::Int(opts.max_builds as i64));
+    settings.insert(
+        "max_witnesses".into(),
+        ParamValue::Int(opts.max_witnesses as i64),
+    );
+    settings.insert("witness_time".into(), ParamValue::Float(opts.witness_time));
+    settings.insert(
+        "lower_geometry".into(),
+        ParamValue::Str(opts.lower_geometry.name().into()),
+    );
+    settings.insert(
+        "upper".into(),
+        ParamValue::Str(
+            if opts.method == "slice" && !opts.force_bisection {
+                "filtration"
+            } else {
+                "bisection"
+            }
+            .into(),
+        ),
+    );
+    settings.insert("escape".into(), ParamValue::Bool(opts.escape));
+    settings.insert("threads".into(), ParamValue::Int(opts.threads as i64));
+    settings.insert("seed".into(), ParamValue::Int(opts.seed as i64));
     Ok(PassagesReport {
         scene: scene.name.clone(),
         method: opts.method.clone(),
         params,
+        settings,
         pairs: rows,
         builds,
         upper_ms,
