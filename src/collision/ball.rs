@@ -1,11 +1,31 @@
 //! Ball-model signed distance through an R-tree of obstacle disc centres.
 
-use crate::geometry::{Disc, Pose, P2};
+use crate::geometry::{point_triangle_distance2, Disc, Pose, P2};
 use crate::scene::Scene;
 use rstar::primitives::GeomWithData;
-use rstar::RTree;
+use rstar::{RTree, SelectionFunction, AABB};
 
 type Entry = GeomWithData<[f64; 2], usize>;
+
+/// Selects the entries within `reach` of a triangle.
+struct NearTriangle {
+    t: [[f64; 2]; 3],
+    reach: f64,
+}
+
+impl SelectionFunction<Entry> for NearTriangle {
+    fn should_unpack_parent(&self, envelope: &AABB<[f64; 2]>) -> bool {
+        let (lo, hi) = (envelope.lower(), envelope.upper());
+        let c = [0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1])];
+        let half = 0.5 * (hi[0] - lo[0]).hypot(hi[1] - lo[1]);
+        let r = (self.reach + half) * (1.0 + 1e-9);
+        point_triangle_distance2(&self.t, c) <= r * r
+    }
+
+    fn should_unpack_leaf(&self, leaf: &Entry) -> bool {
+        point_triangle_distance2(&self.t, *leaf.geom()) <= self.reach * self.reach
+    }
+}
 
 /// Obstacle discs indexed by centre, with the object's discs in the object frame.
 pub struct BallModel {
@@ -89,6 +109,21 @@ impl BallModel {
         let reach = dist.max(0.0) * (1.0 + 1e-9) + 1e-300;
         self.tree
             .locate_within_distance([c.x, c.y], reach * reach)
+            .map(|e| &self.obstacles[e.data])
+    }
+
+    /// Every obstacle disc whose centre lies within `dist` of the closed triangle `t` (and
+    /// possibly a few more: the search radius carries a relative margin against rounding).
+    /// An R-tree node is opened when the disc around its box's centre that holds the box comes
+    /// within `dist` of the triangle, so a long thin triangle visits only the nodes along it.
+    pub fn obstacles_near_triangle<'a>(
+        &'a self,
+        t: &[[f64; 2]; 3],
+        dist: f64,
+    ) -> impl Iterator<Item = &'a Disc> {
+        let reach = dist.max(0.0) * (1.0 + 1e-9) + 1e-300;
+        self.tree
+            .locate_with_selection_function(NearTriangle { t: *t, reach })
             .map(|e| &self.obstacles[e.data])
     }
 
@@ -197,5 +232,42 @@ mod tests {
             let b = brute(&obst, &obj, &p);
             assert!((a - b).abs() < 1e-12, "{a} vs {b}");
         }
+    }
+
+    /// The triangle query returns exactly the centres within the reach of the triangle
+    /// (brute force), up to its relative margin, for thin and fat triangles.
+    #[test]
+    fn triangle_query_matches_brute_force() {
+        let mut rnd = lcg(5);
+        let obst = random_discs(&mut rnd, 500, 2.0);
+        let m = BallModel::from_discs(obst.clone(), vec![]);
+        let mut found = 0;
+        for k in 0..300 {
+            let a = [rnd() * 100.0, rnd() * 100.0];
+            let b = [rnd() * 100.0, rnd() * 100.0];
+            // Every third triangle is a sliver along a, b.
+            let c = if k % 3 == 0 {
+                [0.5 * (a[0] + b[0]) + rnd(), 0.5 * (a[1] + b[1]) + rnd()]
+            } else {
+                [a[0] + rnd() * 20.0 - 10.0, a[1] + rnd() * 20.0 - 10.0]
+            };
+            let t = [a, b, c];
+            let reach = rnd() * 6.0;
+            let got: Vec<[f64; 2]> = m
+                .obstacles_near_triangle(&t, reach)
+                .map(|d| [d.x, d.y])
+                .collect();
+            for d in &obst {
+                let d2 = point_triangle_distance2(&t, [d.x, d.y]);
+                let inside = got.contains(&[d.x, d.y]);
+                if d2 <= reach * reach {
+                    assert!(inside, "{t:?} {reach}: missed {d:?}");
+                    found += 1;
+                } else if inside {
+                    assert!(d2.sqrt() <= reach * (1.0 + 1e-8) + 1e-300, "{t:?}: {d:?}");
+                }
+            }
+        }
+        assert!(found > 300, "{found}");
     }
 }

@@ -82,6 +82,30 @@ pub fn barycentric_grid(t: [[f64; 2]; 3], n: usize) -> impl Iterator<Item = [f64
     })
 }
 
+/// Squared distance from `p` to the closed triangle `t` (0 inside).
+pub fn point_triangle_distance2(t: &[[f64; 2]; 3], p: [f64; 2]) -> f64 {
+    let cross =
+        |a: [f64; 2], b: [f64; 2]| (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]);
+    let s = [cross(t[0], t[1]), cross(t[1], t[2]), cross(t[2], t[0])];
+    if s.iter().all(|&v| v >= 0.0) || s.iter().all(|&v| v <= 0.0) {
+        return 0.0;
+    }
+    (0..3)
+        .map(|i| {
+            let (a, b) = (t[i], t[(i + 1) % 3]);
+            let d = [b[0] - a[0], b[1] - a[1]];
+            let w = [p[0] - a[0], p[1] - a[1]];
+            let l2 = d[0] * d[0] + d[1] * d[1];
+            let u = if l2 > 0.0 {
+                ((w[0] * d[0] + w[1] * d[1]) / l2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            (w[0] - u * d[0]).powi(2) + (w[1] - u * d[1]).powi(2)
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
 pub fn rotate(v: &V2, theta: f64) -> V2 {
     let (s, c) = theta.sin_cos();
     V2::new(c * v.x - s * v.y, s * v.x + c * v.y)

@@ -55,7 +55,7 @@
 use super::cells::FreeTriangle;
 use super::partition::SliceInterval;
 use crate::collision::BallModel;
-use crate::geometry::{Disc, P2};
+use crate::geometry::{point_triangle_distance2, Disc};
 
 /// Largest accepted `volume_refine`.
 pub const MAX_VOLUME_REFINE: u32 = 10;
@@ -119,30 +119,6 @@ fn magnitude(t: &[[f64; 2]; 3]) -> f64 {
     t.iter()
         .flat_map(|v| v.iter())
         .fold(0.0f64, |m, c| m.max(c.abs()))
-}
-
-/// Squared distance from `p` to the closed triangle `t` (0 inside).
-fn point_triangle_distance2(t: &[[f64; 2]; 3], p: [f64; 2]) -> f64 {
-    let cross =
-        |a: [f64; 2], b: [f64; 2]| (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]);
-    let s = [cross(t[0], t[1]), cross(t[1], t[2]), cross(t[2], t[0])];
-    if s.iter().all(|&v| v >= 0.0) || s.iter().all(|&v| v <= 0.0) {
-        return 0.0;
-    }
-    (0..3)
-        .map(|i| {
-            let (a, b) = (t[i], t[(i + 1) % 3]);
-            let d = [b[0] - a[0], b[1] - a[1]];
-            let w = [p[0] - a[0], p[1] - a[1]];
-            let l2 = d[0] * d[0] + d[1] * d[1];
-            let u = if l2 > 0.0 {
-                ((w[0] * d[0] + w[1] * d[1]) / l2).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            (w[0] - u * d[0]).powi(2) + (w[1] - u * d[1]).powi(2)
-        })
-        .fold(f64::INFINITY, f64::min)
 }
 
 /// Signed area of `{s x : x on the segment [u, v], 0 <= s <= 1}` inside the disc of radius
@@ -323,10 +299,9 @@ pub struct VolumeGeometry<'a> {
 }
 
 impl VolumeGeometry<'_> {
-    /// Every obstacle-object pair whose collision disc may touch the triangle's enclosing disc
-    /// at some orientation of `sl`, grown by up to half the slice width times the lever.
+    /// Every obstacle-object pair whose collision disc may touch the triangle at some
+    /// orientation of `sl`, grown by up to half the slice width times the lever.
     fn pairs_near(&self, t: &[[f64; 2]; 3], sl: &SliceInterval) -> Vec<Pair> {
-        let (c, rho_c) = enclosing_disc(t);
         let mid = 0.5 * (sl.lo + sl.hi);
         let (s, co) = mid.sin_cos();
         let w = sl.width();
@@ -334,11 +309,14 @@ impl VolumeGeometry<'_> {
         let mut out = Vec::new();
         for d in self.object {
             let lever = d.x.hypot(d.y);
-            // |theta - mid| <= w / 2 moves Rot(theta) Y by at most (w / 2) lever; the grown
-            // radius adds at most (w / 2) lever more.
-            let p = P2::new(c[0] + co * d.x - s * d.y, c[1] + s * d.x + co * d.y);
-            let reach = rho_c + d.r + r_max + w * lever + 4.0 * self.tol;
-            for o in self.ball.obstacles_near(&p, reach) {
+            // |theta - mid| <= w / 2 moves the collision centre X - Rot(theta) Y by at most
+            // (w / 2) lever from X - Rot(mid) Y, the grown radius adds at most (w / 2) lever
+            // more, and a disc counts as touching a cell within its radius + 2 tol: so X lies
+            // within this reach of the triangle shifted by Rot(mid) Y.
+            let (ox, oy) = (co * d.x - s * d.y, s * d.x + co * d.y);
+            let moved = t.map(|v| [v[0] + ox, v[1] + oy]);
+            let reach = d.r + r_max + w * lever + 4.0 * self.tol;
+            for o in self.ball.obstacles_near_triangle(&moved, reach) {
                 out.push(Pair {
                     x: [o.x, o.y],
                     y: [d.x, d.y],
