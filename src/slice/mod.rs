@@ -8,6 +8,7 @@
 //! bounds; [`check`] is an independent checker of the certificates, used by the tests.
 
 pub mod boundary;
+pub mod buried;
 pub mod cells;
 pub mod check;
 pub mod filtration;
@@ -623,6 +624,7 @@ impl SlicePrepared {
                     ("graph".into(), graph_ms),
                 ],
                 ball: OnceLock::new(),
+                volume_ball: OnceLock::new(),
                 pruner,
             },
             filt,

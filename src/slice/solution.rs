@@ -31,6 +31,9 @@ pub struct SliceSolution {
     pub(crate) volume_refine: u32,
     pub(crate) timings: Vec<(String, f64)>,
     pub(crate) ball: OnceLock<BallModel>,
+    /// The ball model without the obstacles certainly buried for the volume bounds
+    /// ([`super::buried`]), built on first use.
+    pub(crate) volume_ball: OnceLock<BallModel>,
     pub(crate) pruner: super::Pruner,
 }
 
@@ -191,6 +194,31 @@ impl SliceSolution {
         self.ball
             .get_or_init(|| BallModel::from_discs(self.obstacles.clone(), self.object.clone()))
     }
+
+    /// The ball model the volume bounds use: the obstacles minus those certainly buried once
+    /// all grow by the smallest growth of a collision disc in the volume bounds, `r_i` minus
+    /// the rotation margin of the widest slice and `tol` (the upper side's; the lower side's is
+    /// larger), when that growth is not negative. Neither bound changes the union it measures.
+    pub fn volume_ball(&self) -> &BallModel {
+        self.volume_ball.get_or_init(|| {
+            let h = 0.5
+                * self
+                    .partition
+                    .slices
+                    .iter()
+                    .map(|s| s.width())
+                    .fold(0.0, f64::max);
+            let g0 = self
+                .object
+                .iter()
+                .map(|d| d.r - h * d.x.hypot(d.y) - self.tol)
+                .fold(f64::INFINITY, f64::min);
+            // A negative growth (an object disc thinner than its rotation margin) would make
+            // some collision discs smaller than their obstacles: no reduction then.
+            let kept = super::buried::volume_obstacles(&self.obstacles, g0);
+            BallModel::from_discs(kept, self.object.clone())
+        })
+    }
 }
 
 impl Solution for SliceSolution {
@@ -222,7 +250,7 @@ impl Solution for SliceSolution {
             return None;
         }
         let geo = VolumeGeometry {
-            ball: self.ball(),
+            ball: self.volume_ball(),
             object: &self.object,
             tol: self.tol,
             refine: self.volume_refine,

@@ -8,6 +8,12 @@
 //! collision discs `D_ij(theta) = B(X_j - Rot(theta) Y_i, r_i + R_j)` over all obstacle discs
 //! `j` and object discs `i` (not only the slice's pruned, shrunk ones).
 //!
+//! **Buried obstacles.** The collision discs come from the obstacles that
+//! [`super::buried::volume_obstacles`] keeps: an obstacle disc certainly buried in the others
+//! once all grow by the smallest growth the upper side uses is left out. Its collision discs
+//! then lie in the union of the kept ones for every object disc, orientation and larger growth
+//! (the lower side's), so the union both bounds measure is the same. Equal obstacle radii only.
+//!
 //! **Sub-intervals.** The integral over `U_k` is cut into sub-intervals `V` independent of the
 //! connectivity slices: `U_k` halved `a` times gives `2^a` intervals of half-width `h_V`
 //! centred at `psi`. For `theta` in `V`, `Rot(theta) Y_i` lies within the chord
@@ -291,6 +297,7 @@ fn cell_minus_discs(
 
 /// What the volume bounds of a component need about the scene and the build.
 pub struct VolumeGeometry<'a> {
+    /// The obstacles without those certainly buried ([`super::buried`]).
     pub ball: &'a BallModel,
     pub object: &'a [Disc],
     pub tol: f64,
