@@ -206,3 +206,27 @@ fn strings_with_numbers_and_escapes_survive() {
     let s = load_scene_json(&text, "t.json").unwrap();
     assert_eq!(s.probes[0].pose.theta.to_bits(), (-0.0f64).to_bits());
 }
+
+/// Designed passage widths survive the JSON round trip, and bad ones are refused by field.
+#[test]
+fn designed_widths_round_trip_and_bad_ones_are_refused() {
+    let scene = load_scene("corridor:kappa=0.5").unwrap();
+    assert!(!scene.designed_widths.is_empty());
+    let text = export_json(&scene).unwrap();
+    let back = load_scene_json(&text, "c.json").unwrap();
+    assert_eq!(back.designed_widths, scene.designed_widths);
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v["designed_widths"][0]["a"] = serde_json::json!("nowhere");
+    v["designed_widths"][0]["width"] = serde_json::json!(-1.0);
+    let p = problems(&v.to_string());
+    assert!(
+        p.iter()
+            .any(|p| p.field == "designed_widths[0].a" && p.value == "nowhere"),
+        "{p:?}"
+    );
+    assert!(
+        p.iter()
+            .any(|p| p.field == "designed_widths[0].width" && p.value == "-1"),
+        "{p:?}"
+    );
+}

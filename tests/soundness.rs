@@ -348,6 +348,18 @@ fn blocked_slot_is_proved_where_the_margin_allows() {
             ],
             "{spec}"
         );
+        // And the pairs: the box's probes share a component, the way out is cut off. (A
+        // build that never answers `disconnected` is sound but proves nothing.)
+        let pv = |a: &str, b: &str| {
+            report
+                .pairs
+                .iter()
+                .find(|p| (p.a == a && p.b == b) || (p.a == b && p.b == a))
+                .map(|p| p.verdict)
+        };
+        assert_eq!(pv("in-a", "in-b"), Some(PairVerdict::Unknown), "{spec}");
+        assert_eq!(pv("in-a", "out"), Some(PairVerdict::Disconnected), "{spec}");
+        assert_eq!(pv("in-b", "out"), Some(PairVerdict::Disconnected), "{spec}");
     }
 }
 

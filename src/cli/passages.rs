@@ -120,10 +120,18 @@ pub fn pair_line(p: &PairWidth) -> String {
 /// The text report: a header, one line per pair, the time split.
 pub fn report_text(r: &PassagesReport) -> String {
     let mut out = String::new();
+    // The upper bound is certified for the ball model, which bounds the polygons' width too;
+    // the lower bound's witness is checked against the geometry the run names.
+    let lower = match r.settings.get("lower_geometry") {
+        Some(crate::method::ParamValue::Str(g)) if g == "polygons" => {
+            "witness checked on the polygons"
+        }
+        _ => "witness checked on the ball model",
+    };
     outln!(
         out,
-        "{}: narrow passages by {} ({} build(s)); widths are ball-model clearances in scene \
-         units, [lower = checked witness, upper = certified]",
+        "{}: narrow passages by {} ({} build(s)); widths are clearances in scene units, \
+         [lower = {lower}, upper = certified for the ball model, so for the polygons too]",
         r.scene,
         r.method,
         r.builds

@@ -15,6 +15,7 @@
 //!               "reference": "enclosing", "origin_in_input": [x, y] },
 //!   "probes": [{ "name": "a", "x": 0.0, "y": 0.0, "theta": 0.0, "region": null }],
 //!   "truth": { "regions": [...], "connected": [...] },
+//!   "designed_widths": [{ "a": "left", "b": "right", "width": 0.27, "derivation": "..." }],
 //!   "source": {...}, "warnings": [...] }
 //! ```
 //!
@@ -25,8 +26,8 @@ use super::CoverRadii;
 use crate::error::{Error, FieldProblem, Result};
 use crate::geometry::{Bounds, Disc, Polygon, Pose, P2};
 use crate::scene::{
-    CoverSettings, DesignedTruth, KnownPath, Object, Obstacles, Probe, ReferencePoint, Region,
-    Scene, SceneSource,
+    CoverSettings, DesignedTruth, DesignedWidth, KnownPath, Object, Obstacles, Probe,
+    ReferencePoint, Region, Scene, SceneSource,
 };
 use serde::{Deserialize, Serialize};
 
@@ -60,6 +61,9 @@ struct SceneJson {
     /// The probe pairs asked about (empty: every pair).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     queries: Vec<[String; 2]>,
+    /// Designed passage widths (narrow passages), as the family stated them.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    designed_widths: Vec<DesignedWidth>,
 }
 
 #[derive(Serialize, Deserialize)]
@@ -155,6 +159,7 @@ pub fn export_json(scene: &Scene) -> Result<String> {
         warnings: scene.warnings.clone(),
         known_paths: scene.known_paths.clone(),
         queries: scene.queries.clone(),
+        designed_widths: scene.designed_widths.clone(),
     };
     serde_json::to_string_pretty(&doc)
         .map(|s| s + "\n")
@@ -461,6 +466,31 @@ pub fn load_scene_json(text: &str, file: &str) -> Result<Scene> {
             }
         }
     }
+    for (i, w) in doc.designed_widths.iter().enumerate() {
+        for (f, name) in [("a", &w.a), ("b", &w.b)] {
+            let known = name == "infinity"
+                || probes.iter().any(|p| &p.name == name)
+                || truth.regions.iter().any(|r| &r.name == name);
+            if !known {
+                out.push(FieldProblem::new(
+                    format!("designed_widths[{i}].{f}"),
+                    name,
+                    "names no probe, region or `infinity`",
+                ));
+            }
+        }
+        for (f, v) in [("width", Some(w.width)), ("polygon_width", w.polygon_width)] {
+            if let Some(v) = v {
+                if !(v.is_finite() && v >= 0.0) {
+                    out.push(FieldProblem::new(
+                        format!("designed_widths[{i}].{f}"),
+                        v.to_string(),
+                        "must be a finite width >= 0",
+                    ));
+                }
+            }
+        }
+    }
     if !out.is_empty() {
         return Err(Error::Invalid {
             file: file.to_string(),
@@ -477,6 +507,7 @@ pub fn load_scene_json(text: &str, file: &str) -> Result<Scene> {
         warnings,
         known_paths,
         queries,
+        designed_widths,
         ..
     } = doc;
     Ok(Scene {
@@ -513,7 +544,7 @@ pub fn load_scene_json(text: &str, file: &str) -> Result<Scene> {
         warnings,
         known_paths,
         queries,
-        designed_widths: vec![],
+        designed_widths,
     })
 }
 
