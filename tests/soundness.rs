@@ -662,6 +662,15 @@ fn blocked_edges_and_covered_triangles_lean_to_free_at_their_thresholds() {
     assert!(!cell_covered(&ob, &[0.625 + 0.5 * tol; 3], 1, tol));
     assert!(cell_covered(&ob, &[0.625 + 1.5 * tol; 3], 1, tol));
     assert!(!cell_covered(&ob, &[5.0; 3], 2, tol));
+    // The same obtuse triangle scaled by 10, with its obtuse corner at each vertex in turn
+    // (every branch of the obtuse test; at this scale squared lengths multiply to more than
+    // they add): covered just above 6.25, not just below.
+    let big = ob.map(|v| [10.0 * v[0], 10.0 * v[1]]);
+    for k in 0..3 {
+        let t = [big[k % 3], big[(k + 1) % 3], big[(k + 2) % 3]];
+        assert!(triangle_covered(&t, &[6.25 + 1.5 * tol; 3], tol), "{t:?}");
+        assert!(!triangle_covered(&t, &[6.25 + 0.5 * tol; 3], tol), "{t:?}");
+    }
     // Random triangles, equal and unequal radii, near and far from the origin: wherever the
     // builder says covered (radii scaled by lambda), the checker's exact test must prove it; at
     // the largest scale where the checker finds a free point, the builder must say free.
