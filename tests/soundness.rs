@@ -1223,3 +1223,27 @@ fn small_free_pockets_survive_hole_removal() {
         }
     }
 }
+
+/// Every slice is joined to both neighbours, across the seam too, for every slice count (the
+/// joins between adjacent slices are what connects the configuration space in theta).
+#[test]
+fn adjacent_slices_include_the_seam_for_every_count() {
+    use cagebench::slice::Partition;
+    for s in 1..=17usize {
+        let pairs = Partition::tight(s, 3.0).adjacent_pairs();
+        let has = |a: usize, b: usize| pairs.iter().any(|&p| p == (a, b) || p == (b, a));
+        for k in 0..s {
+            let l = (k + 1) % s;
+            if l != k {
+                assert!(
+                    has(k, l),
+                    "{s} slices: no join between {k} and {l}: {pairs:?}"
+                );
+            }
+        }
+        assert!(
+            pairs.iter().all(|&(a, b)| a < s && b < s && a != b),
+            "{s}: {pairs:?}"
+        );
+    }
+}
