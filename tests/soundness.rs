@@ -1275,7 +1275,7 @@ fn skipped_joins_are_covered_at_sampled_points() {
     let (mut skipped, mut checked) = (0, 0);
     for case in 0..4000 {
         let off = [0.0, 3.0, 1e6][case % 3];
-        let mut tri = |rng: &mut rand_chacha::ChaCha8Rng| FreeTriangle {
+        let tri = |rng: &mut rand_chacha::ChaCha8Rng| FreeTriangle {
             p: ccw([0, 1, 2].map(|_| {
                 [
                     off + rng.random_range(0.0..3.0),
