@@ -947,9 +947,16 @@ fn skipped_joins_and_hull_shortcuts_hold_at_sampled_points() {
     // A skipped join: every sampled point of the common part lies in one of the six discs.
     let mut skipped = 0;
     for case in 0..6000 {
+        // Every other case far from the origin.
+        let off = if case % 2 == 1 { 1e6 } else { 0.0 };
         let tri = |rng: &mut rand_chacha::ChaCha8Rng| {
             ccw(FreeTriangle {
-                p: [0, 1, 2].map(|_| [rng.random_range(0.0..4.0), rng.random_range(0.0..4.0)]),
+                p: [0, 1, 2].map(|_| {
+                    [
+                        off + rng.random_range(0.0..4.0),
+                        off + rng.random_range(0.0..4.0),
+                    ]
+                }),
                 rad: [0, 1, 2].map(|_| rng.random_range(0.3..2.5)),
                 comp: 0,
             })
@@ -960,7 +967,10 @@ fn skipped_joins_and_hull_shortcuts_hold_at_sampled_points() {
             u.p = [
                 t.p[1],
                 t.p[0],
-                [rng.random_range(0.0..4.0), rng.random_range(0.0..4.0)],
+                [
+                    off + rng.random_range(0.0..4.0),
+                    off + rng.random_range(0.0..4.0),
+                ],
             ];
             u = ccw(u);
         }
@@ -1246,76 +1256,4 @@ fn adjacent_slices_include_the_seam_for_every_count() {
             "{s}: {pairs:?}"
         );
     }
-}
-
-/// A join between overlapping free triangles of adjacent slices is skipped only when their
-/// common part lies in the union of their six collision discs (METHOD.md section 5b): random
-/// overlapping pairs, near and far from the origin, with every skip checked at points of the
-/// common part sampled independently of the clipping.
-#[test]
-fn skipped_joins_are_covered_at_sampled_points() {
-    use cagebench::slice::graph::overlap_covered;
-    use cagebench::slice::FreeTriangle;
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(21);
-    let ccw = |p: [[f64; 2]; 3]| {
-        let o =
-            (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0]);
-        if o < 0.0 {
-            [p[0], p[2], p[1]]
-        } else {
-            p
-        }
-    };
-    let inside = |t: &[[f64; 2]; 3], q: [f64; 2]| {
-        (0..3).all(|i| {
-            let (a, b) = (t[i], t[(i + 1) % 3]);
-            (b[0] - a[0]) * (q[1] - a[1]) - (b[1] - a[1]) * (q[0] - a[0]) >= 0.0
-        })
-    };
-    let (mut skipped, mut checked) = (0, 0);
-    for case in 0..4000 {
-        let off = [0.0, 3.0, 1e6][case % 3];
-        let tri = |rng: &mut rand_chacha::ChaCha8Rng| FreeTriangle {
-            p: ccw([0, 1, 2].map(|_| {
-                [
-                    off + rng.random_range(0.0..3.0),
-                    off + rng.random_range(0.0..3.0),
-                ]
-            })),
-            rad: [0, 1, 2].map(|_| rng.random_range(0.3..2.0)),
-            comp: 0,
-        };
-        let (t, u) = (tri(&mut rng), tri(&mut rng));
-        if !overlap_covered(&t, &u) {
-            continue;
-        }
-        skipped += 1;
-        let discs: Vec<([f64; 2], f64)> = (0..3)
-            .map(|k| (t.p[k], t.rad[k]))
-            .chain((0..3).map(|k| (u.p[k], u.rad[k])))
-            .collect();
-        for _ in 0..400 {
-            let (a, b) = (rng.random::<f64>(), rng.random::<f64>());
-            let (a, b) = if a + b > 1.0 {
-                (1.0 - a, 1.0 - b)
-            } else {
-                (a, b)
-            };
-            let q = [
-                t.p[0][0] + a * (t.p[1][0] - t.p[0][0]) + b * (t.p[2][0] - t.p[0][0]),
-                t.p[0][1] + a * (t.p[1][1] - t.p[0][1]) + b * (t.p[2][1] - t.p[0][1]),
-            ];
-            if !inside(&u.p, q) {
-                continue;
-            }
-            checked += 1;
-            assert!(
-                discs
-                    .iter()
-                    .any(|(c, r)| (q[0] - c[0]).powi(2) + (q[1] - c[1]).powi(2) <= r * r),
-                "case {case}: join skipped, but {q:?} of the common part of {t:?} and {u:?} is in no disc"
-            );
-        }
-    }
-    assert!(skipped > 100 && checked > 10000, "{skipped} {checked}");
 }
