@@ -14,7 +14,9 @@
 //! - unequal radii, one slice, two slices, an object of one disc;
 //! - the certificate functions at their own thresholds (issue 13's surviving mutants): the
 //!   cells FREE label on the polygons, the McCarthy cover test at an uncovered power centre
-//!   (every scale, far from the origin), and hole removal keeping small free pockets.
+//!   (every scale, far from the origin), hole removal keeping small free pockets (also those
+//!   free by less than the tolerance, and right-angled ones), and the join with infinity of
+//!   triangles that reach the other slice's outer region.
 
 use cagebench::collision::BallModel;
 use cagebench::families::{build_family, load_scene, slot_escape_path};
@@ -1050,6 +1052,107 @@ fn skipped_joins_and_hull_shortcuts_hold_at_sampled_points() {
     }
 }
 
+/// The join with infinity (METHOD.md 2.5): a free triangle of one slice that reaches the other
+/// slice's outer region (outside its hull, where that slice is free but for discs poking out)
+/// joins infinity unless its part outside the open hull lies in its own discs. Random
+/// triangles of slice k, each its own component, against a random convex hull of slice l:
+/// every triangle left unjoined must have every sampled point outside l's open hull inside one
+/// of its three collision discs, and some triangles must be joined.
+#[test]
+fn triangles_reaching_the_other_slices_outer_region_join_infinity() {
+    use cagebench::slice::graph::{ccw, hull_core, slice_pair_joins, strictly_inside_convex};
+    use cagebench::slice::{FreeTriangle, SliceFree};
+    use std::sync::OnceLock;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(41);
+    let (mut joined, mut kept) = (0, 0);
+    for case in 0..200 {
+        let off = if case % 2 == 1 { 1e6 } else { 0.0 };
+        let n = 3 + case % 7;
+        let hull: Vec<[f64; 2]> = (0..n)
+            .map(|k| {
+                let a = TAU * (k as f64 + rng.random_range(0.0..0.5)) / n as f64;
+                [off + 5.0 * a.cos(), off + 4.0 * a.sin()]
+            })
+            .collect();
+        let mut triangles = Vec::new();
+        for c in 0..30u32 {
+            let centre = [
+                off + rng.random_range(-6.0..6.0),
+                off + rng.random_range(-6.0..6.0),
+            ];
+            let mut t = ccw(FreeTriangle {
+                p: [0, 1, 2].map(|_| {
+                    [
+                        centre[0] + rng.random_range(-1.5..1.5),
+                        centre[1] + rng.random_range(-1.5..1.5),
+                    ]
+                }),
+                rad: [0, 1, 2].map(|_| rng.random_range(0.1..1.5)),
+                comp: c + 1,
+            });
+            if c % 5 == 0 {
+                // A hull edge as an edge of the triangle, or a hull vertex as one vertex
+                // (exactly on the boundary: the triangle touches the outer region there).
+                let i = rng.random_range(0..n);
+                t.p[0] = hull[i];
+                if c % 10 == 0 {
+                    t.p[1] = hull[(i + 1) % n];
+                }
+                t = ccw(t);
+            }
+            triangles.push(t);
+        }
+        let k = SliceFree {
+            n_comps: triangles.len() as u32 + 1,
+            triangles,
+            ..Default::default()
+        };
+        let l = SliceFree {
+            hull_core: hull_core(&hull),
+            hull: hull.clone(),
+            n_comps: 1,
+            ..Default::default()
+        };
+        let joins = slice_pair_joins(&k, &l, &OnceLock::new());
+        let inf = k.n_comps + l.n_comps;
+        for t in &k.triangles {
+            if joins.contains(&(t.comp, inf)) {
+                joined += 1;
+                continue;
+            }
+            kept += 1;
+            let mut pts: Vec<[f64; 2]> = Vec::new();
+            for _ in 0..300 {
+                let (a, b) = (rng.random::<f64>(), rng.random::<f64>());
+                let (a, b) = if a + b > 1.0 {
+                    (1.0 - a, 1.0 - b)
+                } else {
+                    (a, b)
+                };
+                pts.push([0, 1].map(|c| {
+                    t.p[0][c] + a * (t.p[1][c] - t.p[0][c]) + b * (t.p[2][c] - t.p[0][c])
+                }));
+            }
+            for e in 0..3 {
+                for j in 0..=30 {
+                    let s = j as f64 / 30.0;
+                    pts.push([0, 1].map(|c| t.p[e][c] + s * (t.p[(e + 1) % 3][c] - t.p[e][c])));
+                }
+            }
+            for p in pts {
+                if strictly_inside_convex(&hull, p) {
+                    continue;
+                }
+                assert!(
+                    (0..3).any(|i| (p[0] - t.p[i][0]).hypot(p[1] - t.p[i][1]) < t.rad[i]),
+                    "case {case}: {p:?} of {t:?} is outside the hull {hull:?}, free, and not joined to infinity"
+                );
+            }
+        }
+    }
+    assert!(joined > 1000 && kept > 1000, "{joined} {kept}");
+}
+
 /// A square room of four polygon walls (thickness 1) with a door in the right wall, and a
 /// rectangular object 3 x 1; disc covers of radius 0.4 for the ball model.
 fn polygon_room() -> Scene {
@@ -1232,6 +1335,90 @@ fn small_free_pockets_survive_hole_removal() {
             );
         }
     }
+}
+
+/// Pockets at the edge of what hole removal may keep: each pocket is its own component, and a
+/// point at its centre must be located in a free triangle of every slice (not `None`, which
+/// would mean the pocket was removed as lying in the collision set).
+fn assert_pockets_kept(what: &str, scene: &Scene, centres: &[[f64; 2]]) -> SliceSolution {
+    let sol = build_slice_solution(scene, &params(&[("slices", "2")]), 1).unwrap();
+    let problems: Vec<String> = (0..sol.slice_count())
+        .flat_map(|k| check::check_holes(&sol, k))
+        .collect();
+    assert_no_problems(what, &problems);
+    for (n, c) in centres.iter().enumerate() {
+        for k in 0..sol.slice_count() {
+            assert!(
+                sol.locate_in_slice(k, c[0], c[1]).is_some(),
+                "{what}: pocket {n} at {c:?} was removed from slice {k}"
+            );
+        }
+    }
+    sol
+}
+
+#[test]
+fn pockets_free_by_less_than_the_tolerance_or_right_angled_are_kept() {
+    // Equal obstacle discs (radius 0.5) round each pocket, object disc 0.47 at its reference
+    // point (no shrink): collision radius 0.97.
+    let pockets = |dist: f64| {
+        let mut obstacles = Vec::new();
+        let mut centres = Vec::new();
+        for i in 0..4 {
+            for j in 0..3 {
+                let (cx, cy) = (10.0 * i as f64, 10.0 * j as f64);
+                let turn = 0.7 * (3 * i + j) as f64;
+                for (k, arc) in [0.0f64, 130.0, 260.0].into_iter().enumerate() {
+                    let a = turn + arc.to_radians() + 0.01 * k as f64;
+                    obstacles.push(Disc::new(cx + dist * a.cos(), cy + dist * a.sin(), 0.5));
+                }
+                centres.push([cx, cy]);
+            }
+        }
+        let object = vec![Disc::new(0.0, 0.0, 0.47)];
+        let probes: Vec<Pose> = centres.iter().map(|c| Pose::new(c[0], c[1], 0.0)).collect();
+        (
+            disc_scene("tol-pockets", obstacles, object, &probes),
+            centres,
+        )
+    };
+    // Circumradius 0.97 + tol / 2: free, but by less than the tolerance, so no witness is
+    // found; the pocket has a triangle that may hold a free point and must stay.
+    let (first, _) = pockets(1.0);
+    let tol = build_slice_solution(&first, &params(&[("slices", "2")]), 1)
+        .unwrap()
+        .tolerance();
+    let (scene, centres) = pockets(0.97 + 0.5 * tol);
+    let sol = assert_pockets_kept("tolerance pockets", &scene, &centres);
+    let ratio = 0.5 * tol / sol.tolerance();
+    assert!(ratio > 0.4 && ratio < 0.6, "{ratio}");
+    // Rectangles of four discs (sides 1.5 and 1, half-diagonal 0.901, collision radius 0.87):
+    // both Delaunay triangles are right-angled, their circumcentre (the free point) on the
+    // shared diagonal, so the acute test's slack is what keeps the pocket.
+    let mut obstacles = Vec::new();
+    let mut centres = Vec::new();
+    for i in 0..4 {
+        for j in 0..4 {
+            let (cx, cy) = (8.0 * i as f64, 8.0 * j as f64);
+            // Upright or lying, corners inserted from each of the four: the right angles
+            // fall on every vertex position of spade's faces.
+            let mut corners = [(-0.75, -0.5), (0.75, -0.5), (0.75, 0.5), (-0.75, 0.5)];
+            corners.rotate_left(i);
+            for (dx, dy) in corners {
+                let (dx, dy) = if j % 2 == 0 { (dx, dy) } else { (dy, dx) };
+                obstacles.push(Disc::new(cx + dx, cy + dy, 0.5));
+            }
+            centres.push([cx, cy]);
+        }
+    }
+    let probes: Vec<Pose> = centres.iter().map(|c| Pose::new(c[0], c[1], 0.0)).collect();
+    let scene = disc_scene(
+        "rectangle-pockets",
+        obstacles,
+        vec![Disc::new(0.0, 0.0, 0.37)],
+        &probes,
+    );
+    assert_pockets_kept("rectangle pockets", &scene, &centres);
 }
 
 /// Every slice is joined to both neighbours, across the seam too, for every slice count (the

@@ -208,6 +208,14 @@ fn union_depth(c: [f64; 2], discs: &[(f64, f64, f64)], window: f64, tol: f64) ->
 
 #[cfg(test)]
 mod tests {
+    //! A mutant of `union_depth` that survives the soundness suite and cannot raise the
+    //! collision radius (issue 13): `replace || with && in union_depth` on the pair skip
+    //! `d >= rj + rk || d <= |rj - rk| || d == 0`. It stops skipping disjoint and nested pairs;
+    //! their "crossing" then has `h = 0` and lies on the centre line at `a = (rj^2 - rk^2 +
+    //! d^2) / 2d` from `j`, and `(a - rj) 2d = (d - rj)^2 - rk^2`, `(d - a - rk) 2d = (d - rk)^2 -
+    //! rj^2` (and the mirrored forms for nested pairs) show that the point is outside both open
+    //! discs. So it is a point of the complement whenever no other disc covers it, and an extra
+    //! candidate can only lower the depth.
     use super::*;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;

@@ -693,6 +693,13 @@ mod tests {
     //!   says `R > rad + tol`: neither is in the alpha complex, so the free cells still
     //!   contain it and each component still holds one complement component; the check is a
     //!   margin only.
+    //! - `replace * with / | + in Built::void_holes` on `LOOSE * tol` (the doubtful-triangle
+    //!   cover test): `-4 / tol` or `-4 + tol` grow the discs by about `4 / tol` or 4 instead of
+    //!   `4 tol`, so more triangles count as doubtful and their holes are kept, never removed.
+    //!
+    //! Killed by `pockets_free_by_less_than_the_tolerance_or_right_angled_are_kept` (soundness
+    //! suite): the `maybe_free` comparison (`>=` to `<`) and each `* slack` of the acute test
+    //! turned into `/ slack` (right-angled pockets lose their only maybe-free triangle).
     use super::*;
 
     /// Found by the soundness suite (issue 13, offset 1e9): the obtuse cover test computed its
