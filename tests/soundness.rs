@@ -1052,6 +1052,71 @@ fn skipped_joins_and_hull_shortcuts_hold_at_sampled_points() {
     }
 }
 
+/// A skipped join needs its whole common part covered: random overlapping triangle pairs whose
+/// six collision discs reach just short of one point of the common part (an edge crossing, or
+/// a vertex of one triangle inside the other, found by independent code), so that point is
+/// free at the shared orientation and the join must be kept.
+#[test]
+fn a_free_point_of_the_common_part_keeps_the_join() {
+    use cagebench::slice::graph::{ccw, overlap_covered};
+    use cagebench::slice::FreeTriangle;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(43);
+    let cross = |a: [f64; 2], b: [f64; 2], p: [f64; 2]| {
+        (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0])
+    };
+    let inside =
+        |t: &[[f64; 2]; 3], p: [f64; 2]| (0..3).all(|k| cross(t[k], t[(k + 1) % 3], p) > 0.0);
+    let mut tested = [0usize; 2];
+    for case in 0..20000 {
+        let off = if case % 2 == 1 { 1e6 } else { 0.0 };
+        let tri = |rng: &mut rand_chacha::ChaCha8Rng| {
+            ccw(FreeTriangle {
+                p: [0, 1, 2].map(|_| {
+                    [
+                        off + rng.random_range(0.0..4.0),
+                        off + rng.random_range(0.0..4.0),
+                    ]
+                }),
+                rad: [0.0; 3],
+                comp: 0,
+            })
+        };
+        let (mut t, mut u) = (tri(&mut rng), tri(&mut rng));
+        let mut points = Vec::new();
+        for i in 0..3 {
+            let (a, b) = (t.p[i], t.p[(i + 1) % 3]);
+            for j in 0..3 {
+                let (c, d) = (u.p[j], u.p[(j + 1) % 3]);
+                let (s1, s2) = (cross(a, b, c), cross(a, b, d));
+                let (s3, s4) = (cross(c, d, a), cross(c, d, b));
+                if s1 * s2 < 0.0 && s3 * s4 < 0.0 {
+                    let s = s3 / (s3 - s4);
+                    points.push((0, [a[0] + s * (b[0] - a[0]), a[1] + s * (b[1] - a[1])]));
+                }
+            }
+            if inside(&u.p, t.p[i]) {
+                points.push((1, t.p[i]));
+            }
+            if inside(&t.p, u.p[i]) {
+                points.push((1, u.p[i]));
+            }
+        }
+        if points.is_empty() {
+            continue;
+        }
+        let (kind, q) = points[rng.random_range(0..points.len())];
+        let reach = |p: [f64; 2]| (p[0] - q[0]).hypot(p[1] - q[1]) * (1.0 - 1e-3);
+        t.rad = t.p.map(reach);
+        u.rad = u.p.map(reach);
+        tested[kind] += 1;
+        assert!(
+            !overlap_covered(&t, &u),
+            "case {case}: the join of {t:?} and {u:?} is skipped, but {q:?} is free"
+        );
+    }
+    assert!(tested[0] > 5000 && tested[1] > 2000, "{tested:?}");
+}
+
 /// The join with infinity (METHOD.md 2.5): a free triangle of one slice that reaches the other
 /// slice's outer region (outside its hull, where that slice is free but for discs poking out)
 /// joins infinity unless its part outside the open hull lies in its own discs. Random
