@@ -231,7 +231,7 @@ impl SliceMethod {
             ParamSpec {
                 key: "volume_refine",
                 default: Some(ParamValue::Int(DEFAULT_VOLUME_REFINE as i64)),
-                doc: "refinement of the certified volume bounds, 0 to 10: each slice's interval is halved this many times for the integral (both bounds use the displacement over a sub-interval only) and the area of the region minus the discs is computed exactly except in cells around the union's vertices, subdivided 4 + this many times (the upper bound 2 fewer); each level costs about twice the last and never widens the interval",
+                doc: "refinement of the certified volume bounds, 0 to 10: each slice's interval is halved this many times for the integral (both bounds use the displacement over a sub-interval only) and the area of the region minus the discs is computed exactly (one disc in closed form, up to 32 by power-cell clipping) except in cells touched by more discs after 4 + this many subdivisions (the upper bound 2 fewer); each level costs about twice the last and never widens the interval",
             },
             ParamSpec {
                 key: "grow",

@@ -29,18 +29,22 @@
 //!
 //! **Areas of a triangle minus a union of discs.** Each triangle is cut by longest-edge-free
 //! 4-way midpoint subdivision until a cell is free of every disc, inside one disc, or touched by
-//! exactly one disc (every other one farther from the cell than its radius + tol, an exact
-//! point-triangle distance). The last case is closed-form: the cell's area minus the area of
-//! its intersection with the disc ([`triangle_disc_area`]). Cells still touched by two or more
-//! discs at the depth limit (they lie around the vertices of the union's boundary, a bounded
-//! number per vertex and level) count 0 for the lower and their whole area for the upper bound.
-//! Interior cells resolve at once and cells along an arc resolve at the first level at which
-//! one disc is left, so the work grows with the number of boundary vertices and the depth, not
-//! with the region's area; the uncertain area falls by 4 per level.
+//! at most [`POWER_CLIP_MAX`] discs (every other one farther from the cell than its radius +
+//! tol, an exact point-triangle distance). One disc is closed-form: the cell's area minus the
+//! area of its intersection with the disc ([`triangle_disc_area`]). Two or more are measured by
+//! power cells ([`power_pieces_area`]): the radical lines of the touching discs cut the cell
+//! into pieces, one per disc, in which the union is that disc alone, so the union's area in the
+//! cell is a sum of polygon-disc areas; the lines are moved by a rounding margin outwards for
+//! the lower bound (the pieces cover) and inwards for the upper bound (they are disjoint).
+//! Cells still touched by more discs at the depth limit count the area minus the sum of the
+//! discs' areas for the lower and minus the largest for the upper bound (Bonferroni). Interior
+//! cells resolve at once and cells near the union's boundary once few discs are left, so the
+//! work grows with the boundary, not with the region's area.
 //!
 //! **Nested refinement.** `volume_refine = L` computes, per slice, every node `V` of the binary
 //! tree of sub-intervals down to depth `L` (cell depth `BASE_CELL_DEPTH + CELL_DEPTH_STEP a` at
-//! tree depth `a` for the lower bound, `UPPER_DEPTH_SAVING` less for the upper bound) and combines bottom-up: `lower(V) = max(own, lower(V1) + lower(V2))`,
+//! tree depth `a` for the lower bound, `UPPER_DEPTH_SAVING` less for the upper bound) and
+//! combines bottom-up: `lower(V) = max(own, lower(V1) + lower(V2))`,
 //! `upper(V) = min(own, upper(V1) + upper(V2))`. Level `L + 1` only adds nodes below the leaves
 //! of level `L`, so its interval lies inside level `L`'s by construction (floats included: the
 //! same nodes are computed the same way). The cost is at most twice the finest level's.
@@ -69,8 +73,9 @@ pub const MAX_VOLUME_REFINE: u32 = 10;
 pub const BASE_CELL_DEPTH: u32 = 4;
 /// Extra cell depth per level of the sub-interval tree.
 pub const CELL_DEPTH_STEP: u32 = 1;
-/// The upper bound's cells stop this many levels earlier: its depth-limited cells are bounded
-/// by the largest single disc (tight), the lower bound's by the sum of all (loose).
+/// The upper bound's cells stop this many levels earlier: its depth-limited cells (more than
+/// [`POWER_CLIP_MAX`] discs) are bounded by the largest single disc (tight), the lower
+/// bound's by the sum of all (loose).
 pub const UPPER_DEPTH_SAVING: u32 = 2;
 
 const EPS: f64 = f64::EPSILON;
@@ -220,15 +225,216 @@ fn sub_cells(t: &[[f64; 2]; 3]) -> [[[f64; 2]; 3]; 4] {
     ]
 }
 
-/// Accumulates bounds on `area(t minus union of discs[idx])` into `acc`. `pool[d]` is the
+/// Which bound of `area(cell minus union)` a pass computes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Side {
+    /// A lower bound on the free area (pieces that cover the union).
+    Lower,
+    /// An upper bound on the free area (disjoint pieces inside the union).
+    Upper,
+}
+
+/// Cells touched by at most this many discs are measured exactly by power-cell clipping
+/// ([`power_pieces_area`]) instead of being subdivided.
+pub const POWER_CLIP_MAX: usize = 32;
+
+/// `poly` (counter-clockwise, coordinates relative to the cell's centroid) clipped to the
+/// half-plane `g(x) = 2 x . w + k <= 0`, in place; `out` is scratch. Returns whether a cut
+/// was made (a vertex was computed).
+fn clip_half_plane(poly: &mut Vec<[f64; 2]>, out: &mut Vec<[f64; 2]>, w: [f64; 2], k: f64) -> bool {
+    let g = |x: [f64; 2]| 2.0 * (x[0] * w[0] + x[1] * w[1]) + k;
+    out.clear();
+    let n = poly.len();
+    let mut cut = false;
+    for i in 0..n {
+        let (c, d) = (poly[i], poly[(i + 1) % n]);
+        let (gc, gd) = (g(c), g(d));
+        if gc <= 0.0 {
+            out.push(c);
+        }
+        if (gc <= 0.0) != (gd <= 0.0) {
+            let s = gc / (gc - gd);
+            out.push([c[0] + s * (d[0] - c[0]), c[1] + s * (d[1] - c[1])]);
+            cut = true;
+        }
+    }
+    std::mem::swap(poly, out);
+    cut
+}
+
+/// Signed area of `poly ∩ B(q, rho)` over the polygon's edges (as [`triangle_disc_area`]),
+/// and the bound on its rounding error for coordinates of magnitude at most `m`.
+fn polygon_disc_area(poly: &[[f64; 2]], q: [f64; 2], rho: f64, m: f64) -> (f64, f64) {
+    let n = poly.len();
+    let mut sum = 0.0;
+    let mut l2 = 0.0f64;
+    let mut per = 0.0;
+    for i in 0..n {
+        let (u, v) = (poly[i], poly[(i + 1) % n]);
+        let (ru, rv) = ([u[0] - q[0], u[1] - q[1]], [v[0] - q[0], v[1] - q[1]]);
+        sum += edge_disc_area(ru, rv, rho);
+        l2 = l2.max(ru[0] * ru[0] + ru[1] * ru[1]);
+        per += ((v[0] - u[0]).powi(2) + (v[1] - u[1]).powi(2)).sqrt();
+    }
+    let s = (rho + l2.sqrt()).powi(2);
+    (sum.abs(), 64.0 * EPS * s * n as f64 + 2.0 * EPS * m * per)
+}
+
+/// The margin `mu` (power units) of every radical line of discs of `rel` (relative to the
+/// cell's centroid) in a cell within `x_max` of the centroid: twice a bound on the rounding of
+/// `pow_a - pow_b` there (its terms, and the relative coordinates' rounding of `eps m` each),
+/// from the largest centre distance and radius.
+fn radical_margin(rel: &[Circle], x_max: f64, m: f64) -> f64 {
+    let (mut q2, mut r2) = (0.0f64, 0.0f64);
+    for c in rel {
+        q2 = q2.max(c.q[0] * c.q[0] + c.q[1] * c.q[1]);
+        r2 = r2.max(c.rho * c.rho);
+    }
+    let q = q2.sqrt() * (1.0 + 4.0 * EPS);
+    let terms = 4.0 * x_max * q + 2.0 * q2 + 2.0 * r2;
+    let coords = 4.0 * EPS * m * (2.0 * x_max + 4.0 * q);
+    2.0 * (32.0 * EPS * terms + coords)
+}
+
+/// The area of `cell ∩ union of discs[touching]` bounded from above ([`Side::Lower`]: the
+/// free area's lower bound needs it large) or from below ([`Side::Upper`]), with its error.
+///
+/// The power cells split the union: on the side of the radical line of `D_i` and `D_j` where
+/// `pow_i <= pow_j` (`pow_i(x) = |x - q_i|^2 - rho_i^2`), a point of `D_j` has `pow_i <=
+/// pow_j < 0` and lies in `D_i`. So the union meets the piece `P_i = cell ∩ {pow_i <= pow_j
+/// for all j}` exactly in `D_i ∩ P_i`, and the pieces tile the cell. Each radical line is
+/// moved by a margin `mu` in power units: outwards (`pow_i - pow_j <= mu`) the computed
+/// pieces cover the exact ones, inwards (`<= -mu`) they lie inside them and are disjoint.
+/// `mu` is twice a bound on the rounding of `pow_i - pow_j` at any point of the cell (its
+/// terms, the rounding of the relative coordinates, each of magnitude at most `eps M`): a
+/// computed crossing then lies where the exact difference is within `mu / 2` of the moved
+/// line, so on the right side of the exact one. A pair of disjoint discs needs no line (the
+/// radical line misses both; for the inward side they must be disjoint with a margin).
+/// Errors added: the areas of each piece's disc part ([`polygon_disc_area`]); slivers of
+/// `4 eps M` times the cell's perimeter per cut (the crossings' rounding off their edge); and
+/// `2 eps M (1 + 3 k) perimeter` for the relative coordinates (the cell's edges and the `k`
+/// circles' arcs in the cell, at most three per circle, each no longer than the perimeter,
+/// move by at most `2 eps M` against each other).
+fn power_pieces_area(
+    t: &[[f64; 2]; 3],
+    discs: &[Circle],
+    touching: &[u32],
+    side: Side,
+    scratch: &mut [Vec<[f64; 2]>; 2],
+) -> (f64, f64) {
+    let c = [
+        (t[0][0] + t[1][0] + t[2][0]) / 3.0,
+        (t[0][1] + t[1][1] + t[2][1]) / 3.0,
+    ];
+    let cell = t.map(|v| [v[0] - c[0], v[1] - c[1]]);
+    let x_max = cell
+        .iter()
+        .map(|v| (v[0] * v[0] + v[1] * v[1]).sqrt())
+        .fold(0.0, f64::max)
+        * (1.0 + 4.0 * EPS);
+    let mut m = magnitude(t).max(c[0].abs()).max(c[1].abs());
+    let per = perimeter(t);
+    let mut rel: Vec<Circle> = touching
+        .iter()
+        .map(|&k| {
+            let d = discs[k as usize];
+            m = m.max(d.q[0].abs()).max(d.q[1].abs());
+            Circle {
+                q: [d.q[0] - c[0], d.q[1] - c[1]],
+                rho: d.rho,
+            }
+        })
+        .collect();
+    let sign = match side {
+        Side::Lower => 1.0,
+        Side::Upper => -1.0,
+    };
+    // Nearly concentric pairs (centres closer than 4 sqrt(mu)) would move their radical line
+    // by `mu / 2d`, a wide strip: the smaller disc goes, and on the lower side the larger one
+    // grows to hold it (by at most the distance, rounded up); the upper side may drop discs.
+    // Most dominant first (lowest power at the centroid): the pieces of dominated discs then
+    // empty after a few cuts.
+    rel.sort_unstable_by(|a, b| {
+        let pa = a.q[0] * a.q[0] + a.q[1] * a.q[1] - a.rho * a.rho;
+        let pb = b.q[0] * b.q[0] + b.q[1] * b.q[1] - b.rho * b.rho;
+        pa.total_cmp(&pb)
+    });
+    let mu = radical_margin(&rel, x_max, m);
+    let mut i = 0;
+    while i < rel.len() {
+        let mut j = i + 1;
+        while j < rel.len() {
+            let (a, b) = (rel[i], rel[j]);
+            let d2 = (a.q[0] - b.q[0]).powi(2) + (a.q[1] - b.q[1]).powi(2);
+            if d2 > 16.0 * mu {
+                j += 1;
+                continue;
+            }
+            let (big, small) = if a.rho >= b.rho { (i, j) } else { (j, i) };
+            if side == Side::Lower {
+                let hold = (d2.sqrt() + rel[small].rho + 4.0 * EPS * m) * (1.0 + 4.0 * EPS);
+                rel[big].rho = rel[big].rho.max(hold);
+            }
+            rel.swap_remove(small);
+            if small == i {
+                // `rel[i]` is another disc now: compare it from the start.
+                j = i + 1;
+            }
+        }
+        i += 1;
+    }
+    let (poly, out) = scratch.split_at_mut(1);
+    let (poly, out) = (&mut poly[0], &mut out[0]);
+    let mut total = 0.0;
+    let mut err = 2.0 * EPS * m * (1.0 + 3.0 * rel.len() as f64) * per;
+    for (i, a) in rel.iter().enumerate() {
+        poly.clear();
+        poly.extend_from_slice(&cell);
+        let na2 = a.q[0] * a.q[0] + a.q[1] * a.q[1];
+        let mut cuts = 0u32;
+        for (j, b) in rel.iter().enumerate() {
+            if j == i {
+                continue;
+            }
+            let d2 = (a.q[0] - b.q[0]).powi(2) + (a.q[1] - b.q[1]).powi(2);
+            let apart = a.rho + b.rho;
+            if d2 > apart * apart * (1.0 + 1e-9) + 16.0 * EPS * m * m {
+                continue;
+            }
+            // pow_i - pow_j = 2 x . (b - a) + |a|^2 - |b|^2 - rho_i^2 + rho_j^2.
+            let w = [b.q[0] - a.q[0], b.q[1] - a.q[1]];
+            let nb2 = b.q[0] * b.q[0] + b.q[1] * b.q[1];
+            let k = (na2 - nb2) - (a.rho * a.rho - b.rho * b.rho);
+            if clip_half_plane(poly, out, w, k - sign * mu) {
+                cuts += 1;
+            }
+            if poly.len() < 3 {
+                break;
+            }
+        }
+        if poly.len() < 3 {
+            continue;
+        }
+        let (area, e) = polygon_disc_area(poly, a.q, a.rho, x_max + 2.0 * na2.sqrt() + a.rho);
+        total += area;
+        err += e + 4.0 * EPS * m * per * cuts as f64;
+    }
+    (total, err)
+}
+
+/// Accumulates bounds on `area(t minus union of discs[idx])` into `acc`: the `side` bound is
+/// tight, the other one trivial where the cell is measured by power clipping. `pool[d]` is the
 /// scratch list of the discs touching a cell of depth `d` (one live cell per depth).
+#[allow(clippy::too_many_arguments)]
 fn cell_minus_discs(
     t: &[[f64; 2]; 3],
     discs: &[Circle],
     idx: &[u32],
     depth: u32,
     tol: f64,
+    side: Side,
     pool: &mut [Vec<u32>],
+    scratch: &mut [Vec<[f64; 2]>; 2],
     acc: &mut Acc,
 ) {
     let area = tri_area(t);
@@ -270,6 +476,21 @@ fn cell_minus_discs(
         acc.upper += area;
         acc.err += own_err;
         acc.terms += 2;
+    } else if touching.len() > 1 && touching.len() <= POWER_CLIP_MAX {
+        // A few discs, or the depth limit: exact up to the margins, by power cells.
+        let (covered, err) = power_pieces_area(t, discs, &touching, side, scratch);
+        match side {
+            Side::Lower => {
+                acc.lower += (area - covered).max(0.0);
+                acc.upper += area;
+            }
+            Side::Upper => {
+                acc.lower += 0.0;
+                acc.upper += (area - covered).max(0.0);
+            }
+        }
+        acc.err += err + own_err;
+        acc.terms += 2 + 2 * touching.len() as u64;
     } else if touching.len() == 1 || depth == 0 {
         // Exact with one disc; with more, the union's area in the cell lies between the
         // largest single disc's and the sum of all (Bonferroni).
@@ -289,7 +510,17 @@ fn cell_minus_discs(
         // The rounded midpoints tile the cell up to slivers along its edges.
         acc.err += 4.0 * EPS * m * perimeter(t);
         for s in sub_cells(t) {
-            cell_minus_discs(&s, discs, &touching, depth - 1, tol, rest, acc);
+            cell_minus_discs(
+                &s,
+                discs,
+                &touching,
+                depth - 1,
+                tol,
+                side,
+                rest,
+                scratch,
+                acc,
+            );
         }
     }
     *mine = touching;
@@ -392,6 +623,7 @@ impl VolumeGeometry<'_> {
         let mut idx: Vec<u32> = Vec::new();
         // pool[0] serves the root cell (depth `depth`), pool[depth] the deepest.
         let mut pool: Vec<Vec<u32>> = vec![Vec::new(); depth as usize + 1];
+        let mut scratch = [Vec::new(), Vec::new()];
         for (t, ps) in tris.iter().zip(pairs) {
             grown.clear();
             shrunk.clear();
@@ -412,11 +644,31 @@ impl VolumeGeometry<'_> {
             }
             idx.clear();
             idx.extend(0..grown.len() as u32);
-            cell_minus_discs(t, &grown, &idx, depth, self.tol, &mut pool, &mut low);
+            cell_minus_discs(
+                t,
+                &grown,
+                &idx,
+                depth,
+                self.tol,
+                Side::Lower,
+                &mut pool,
+                &mut scratch,
+                &mut low,
+            );
             idx.clear();
             idx.extend(0..shrunk.len() as u32);
             let up_depth = depth.saturating_sub(UPPER_DEPTH_SAVING);
-            cell_minus_discs(t, &shrunk, &idx, up_depth, self.tol, &mut pool, &mut up);
+            cell_minus_discs(
+                t,
+                &shrunk,
+                &idx,
+                up_depth,
+                self.tol,
+                Side::Upper,
+                &mut pool,
+                &mut scratch,
+                &mut up,
+            );
         }
         let lower = ((low.lower - low.err) * (1.0 - 2.0 * low.terms as f64 * EPS)).max(0.0);
         let upper = (up.upper + up.err) * (1.0 + 2.0 * up.terms as f64 * EPS);
@@ -494,6 +746,78 @@ mod tests {
         assert!((point_triangle_distance2(&t, [2.0, 2.0]) - 2.0).abs() < 1e-15);
     }
 
+    /// Power-cell clipping against a fine grid count, for up to 40 random discs, at the origin
+    /// and far from it: the lower side's covered area is at least, the upper side's at most,
+    /// the union's area in the triangle, and both are close to it.
+    #[test]
+    fn power_pieces_bound_the_union_area() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        for case in 0..24 {
+            let off = if case % 2 == 1 { 1e6 } else { 0.0 };
+            let k = [2usize, 3, 6, 12, 40][case % 5];
+            let t = [[off, off], [off + 3.0, off + 0.5], [off + 1.0, off + 2.5]];
+            let discs: Vec<Circle> = (0..k)
+                .map(|_| Circle {
+                    q: [
+                        off + rng.random_range(-0.5..3.5),
+                        off + rng.random_range(-0.5..3.0),
+                    ],
+                    rho: rng.random_range(0.1..1.2),
+                })
+                .collect();
+            let mut discs = discs;
+            if case % 3 == 0 {
+                // Nearly concentric copies (merged before clipping), one containing its
+                // original and one inside it.
+                for i in 0..k.min(4) {
+                    let d = discs[i];
+                    for (dx, dr) in [(1e-10, 1e-7), (0.0, -1e-3), (3e-9, 0.0)] {
+                        discs.push(Circle {
+                            q: [d.q[0] + dx, d.q[1]],
+                            rho: d.rho + dr,
+                        });
+                    }
+                }
+            }
+            let k = discs.len();
+            let idx: Vec<u32> = (0..k as u32).collect();
+            let mut scratch = [Vec::new(), Vec::new()];
+            let (hi, e_hi) = power_pieces_area(&t, &discs, &idx, Side::Lower, &mut scratch);
+            let (lo, e_lo) = power_pieces_area(&t, &discs, &idx, Side::Upper, &mut scratch);
+            // Grid count of the union in the triangle, relative to the first vertex.
+            let n = 1200;
+            let (mut inside, mut count) = (0usize, 0usize);
+            for i in 0..n {
+                for j in 0..n {
+                    let p = [
+                        (i as f64 + 0.5) * 3.0 / n as f64,
+                        (j as f64 + 0.5) * 2.5 / n as f64,
+                    ];
+                    let rel = t.map(|v| [v[0] - off, v[1] - off]);
+                    if point_triangle_distance2(&rel, p) > 0.0 {
+                        continue;
+                    }
+                    count += 1;
+                    if discs.iter().any(|d| {
+                        (p[0] + off - d.q[0]).powi(2) + (p[1] + off - d.q[1]).powi(2)
+                            < d.rho * d.rho
+                    }) {
+                        inside += 1;
+                    }
+                }
+            }
+            let cell = 7.5 / (n * n) as f64;
+            let grid = inside as f64 * cell;
+            let slack = 0.003 * tri_area(&t) + 1e-9;
+            assert!(lo - e_lo <= hi + e_hi, "{case}: {lo} {hi}");
+            assert!(hi + e_hi >= grid - slack, "{case} k {k}: {hi} < {grid}");
+            assert!(lo - e_lo <= grid + slack, "{case} k {k}: {lo} > {grid}");
+            assert!(hi - lo < 1e-6, "{case} k {k}: {lo} {hi}");
+            assert!(count > 0);
+        }
+    }
+
     /// A square of two triangles minus two overlapping discs: the bounds contain the exact
     /// area (lens formula) and close in with depth.
     #[test]
@@ -517,12 +841,25 @@ mod tests {
         let exact = 36.0 - (2.0 * PI - lens);
         let mut last = (0.0, f64::INFINITY);
         for depth in [0, 2, 4, 6, 8] {
-            let mut acc = Acc::default();
+            let (mut low, mut up) = (Acc::default(), Acc::default());
+            let mut scratch = [Vec::new(), Vec::new()];
             for t in &sq {
                 let mut pool = vec![Vec::new(); depth as usize + 1];
-                cell_minus_discs(t, &discs, &[0, 1], depth, 1e-12, &mut pool, &mut acc);
+                for (side, acc) in [(Side::Lower, &mut low), (Side::Upper, &mut up)] {
+                    cell_minus_discs(
+                        t,
+                        &discs,
+                        &[0, 1],
+                        depth,
+                        1e-12,
+                        side,
+                        &mut pool,
+                        &mut scratch,
+                        acc,
+                    );
+                }
             }
-            let (lo, hi) = (acc.lower - acc.err, acc.upper + acc.err);
+            let (lo, hi) = (low.lower - low.err, up.upper + up.err);
             assert!(lo <= exact && exact <= hi, "{depth}: {lo} {exact} {hi}");
             assert!(lo >= last.0 - 1e-10 && hi <= last.1 + 1e-10, "{depth}");
             last = (lo, hi);
