@@ -1402,6 +1402,129 @@ fn small_free_pockets_survive_hole_removal() {
     }
 }
 
+/// Point location finds the triangle that holds the point: the centroid of every free triangle
+/// of every slice is located in that triangle's component, or answers collision only when it
+/// lies in one of the slice's collision discs; and clearly free points of the boxes of bounded
+/// components' triangles, some in triangles of other components, are located in the component
+/// of the triangle holding them (a triangle whose box holds a point must not capture it).
+#[test]
+fn points_of_free_triangles_are_located_in_their_own_component() {
+    let orient = |a: [f64; 2], b: [f64; 2], p: [f64; 2]| {
+        cagebench::geometry::orient(
+            &cagebench::geometry::P2::new(a[0], a[1]),
+            &cagebench::geometry::P2::new(b[0], b[1]),
+            &cagebench::geometry::P2::new(p[0], p[1]),
+        )
+    };
+    let paper = load_scene("paper:R=4").unwrap();
+    let mut total_near_other = 0;
+    for (what, scene, given) in [
+        ("paper", paper, params(&[("eps_frac", "0.30")])),
+        (
+            "unequal grid",
+            unequal_grid(3, &[]),
+            params(&[("slices", "5")]),
+        ),
+        ("pockets", pocket_field(1.0).0, params(&[("slices", "3")])),
+        ("ring", load_scene("ring:gaps=0").unwrap(), params(&[])),
+    ] {
+        let sol = build_slice_solution(&scene, &given, 1).unwrap();
+        let (mut own, mut other_comps) = (0usize, 0usize);
+        for k in 0..sol.slice_count() {
+            let free = sol.slice_free(k);
+            let discs = sol.slice_discs(k);
+            if free.n_comps > 1 {
+                other_comps += 1;
+            }
+            for t in &free.triangles {
+                let c = [0, 1].map(|i| (t.p[0][i] + t.p[1][i] + t.p[2][i]) / 3.0);
+                match sol.locate_in_slice(k, c[0], c[1]) {
+                    Some(comp) => {
+                        assert_eq!(
+                            comp, t.comp,
+                            "{what}, slice {k}: the centroid {c:?} of a triangle of component {} \
+                             is located in component {comp}",
+                            t.comp
+                        );
+                        own += 1;
+                    }
+                    None => assert!(
+                        discs.iter().any(|d| (c[0] - d.x).hypot(c[1] - d.y) < d.r),
+                        "{what}, slice {k}: the free centroid {c:?} answers collision"
+                    ),
+                }
+            }
+        }
+        assert!(own > 10 && other_comps > 0, "{what}: {own} {other_comps}");
+        // Points of the boxes of the triangles of bounded components, most of them in
+        // triangles of other components: each clearly free point in a free triangle (by brute
+        // force, exact orientation) is located in that triangle's component.
+        let mut near_other = 0usize;
+        for k in 0..sol.slice_count() {
+            let free = sol.slice_free(k);
+            let discs = sol.slice_discs(k);
+            for u in free.triangles.iter().filter(|u| u.comp != 0) {
+                let lo = [0, 1].map(|i| u.p.iter().map(|v| v[i]).fold(f64::INFINITY, f64::min));
+                let hi = [0, 1].map(|i| u.p.iter().map(|v| v[i]).fold(f64::NEG_INFINITY, f64::max));
+                for a in 0..9 {
+                    for b in 0..9 {
+                        let p = [
+                            lo[0] + (a as f64 + 0.5) / 9.0 * (hi[0] - lo[0]),
+                            lo[1] + (b as f64 + 0.5) / 9.0 * (hi[1] - lo[1]),
+                        ];
+                        let holder = free
+                            .triangles
+                            .iter()
+                            .find(|t| (0..3).all(|i| orient(t.p[i], t.p[(i + 1) % 3], p) > 0.0));
+                        let clear = discs
+                            .iter()
+                            .all(|d| (p[0] - d.x).hypot(p[1] - d.y) > d.r * (1.0 + 1e-6));
+                        if let (Some(t), true) = (holder, clear) {
+                            near_other += usize::from(t.comp != u.comp);
+                            assert_eq!(
+                                sol.locate_in_slice(k, p[0], p[1]),
+                                Some(t.comp),
+                                "{what}, slice {k}: {p:?} lies in a triangle of component {}",
+                                t.comp
+                            );
+                        }
+                    }
+                }
+            }
+        }
+        total_near_other += near_other;
+    }
+    assert!(
+        total_near_other > 20,
+        "{total_near_other} points near another component"
+    );
+}
+
+/// Twelve pockets of three equal obstacle discs (radius 0.5) at `dist` from each pocket's
+/// centre (arcs of 130, 130 and 100 degrees, turned), and an object disc of radius 0.47 at its
+/// reference point (no shrink): collision radius 0.97. The pocket centres come back too.
+fn pocket_field(dist: f64) -> (Scene, Vec<[f64; 2]>) {
+    let mut obstacles = Vec::new();
+    let mut centres = Vec::new();
+    for i in 0..4 {
+        for j in 0..3 {
+            let (cx, cy) = (10.0 * i as f64, 10.0 * j as f64);
+            let turn = 0.7 * (3 * i + j) as f64;
+            for (k, arc) in [0.0f64, 130.0, 260.0].into_iter().enumerate() {
+                let a = turn + arc.to_radians() + 0.01 * k as f64;
+                obstacles.push(Disc::new(cx + dist * a.cos(), cy + dist * a.sin(), 0.5));
+            }
+            centres.push([cx, cy]);
+        }
+    }
+    let object = vec![Disc::new(0.0, 0.0, 0.47)];
+    let probes: Vec<Pose> = centres.iter().map(|c| Pose::new(c[0], c[1], 0.0)).collect();
+    (
+        disc_scene("tol-pockets", obstacles, object, &probes),
+        centres,
+    )
+}
+
 /// Pockets at the edge of what hole removal may keep: each pocket is its own component, and a
 /// point at its centre must be located in a free triangle of every slice (not `None`, which
 /// would mean the pocket was removed as lying in the collision set).
@@ -1424,36 +1547,13 @@ fn assert_pockets_kept(what: &str, scene: &Scene, centres: &[[f64; 2]]) -> Slice
 
 #[test]
 fn pockets_free_by_less_than_the_tolerance_or_right_angled_are_kept() {
-    // Equal obstacle discs (radius 0.5) round each pocket, object disc 0.47 at its reference
-    // point (no shrink): collision radius 0.97.
-    let pockets = |dist: f64| {
-        let mut obstacles = Vec::new();
-        let mut centres = Vec::new();
-        for i in 0..4 {
-            for j in 0..3 {
-                let (cx, cy) = (10.0 * i as f64, 10.0 * j as f64);
-                let turn = 0.7 * (3 * i + j) as f64;
-                for (k, arc) in [0.0f64, 130.0, 260.0].into_iter().enumerate() {
-                    let a = turn + arc.to_radians() + 0.01 * k as f64;
-                    obstacles.push(Disc::new(cx + dist * a.cos(), cy + dist * a.sin(), 0.5));
-                }
-                centres.push([cx, cy]);
-            }
-        }
-        let object = vec![Disc::new(0.0, 0.0, 0.47)];
-        let probes: Vec<Pose> = centres.iter().map(|c| Pose::new(c[0], c[1], 0.0)).collect();
-        (
-            disc_scene("tol-pockets", obstacles, object, &probes),
-            centres,
-        )
-    };
     // Circumradius 0.97 + tol / 2: free, but by less than the tolerance, so no witness is
     // found; the pocket has a triangle that may hold a free point and must stay.
-    let (first, _) = pockets(1.0);
+    let (first, _) = pocket_field(1.0);
     let tol = build_slice_solution(&first, &params(&[("slices", "2")]), 1)
         .unwrap()
         .tolerance();
-    let (scene, centres) = pockets(0.97 + 0.5 * tol);
+    let (scene, centres) = pocket_field(0.97 + 0.5 * tol);
     let sol = assert_pockets_kept("tolerance pockets", &scene, &centres);
     let ratio = 0.5 * tol / sol.tolerance();
     assert!(ratio > 0.4 && ratio < 0.6, "{ratio}");
