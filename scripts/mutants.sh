@@ -11,8 +11,9 @@
 #
 # Time, measured on the 2-core machine: the unmutated baseline builds once (about 4.5 min),
 # then each mutant costs an incremental build (5-35 s) and one suite run (10-40 s). A 1/16
-# round-robin sample (`--shard 0/16 --sharding round-robin`, 94 mutants) took 45 min; the
-# whole set (about 1500 mutants) would take about 14 h. The test timeout per mutant is 4 x
+# round-robin sample (`--shard K/16 --sharding round-robin`, 93-94 mutants) took 45-50 min; the
+# whole set (about 1500 mutants) would take about 14 h. Results and the argument for every
+# survivor so far: results/mutants/survivors.md. The test timeout per mutant is 4 x
 # the baseline suite time, at least 60 s (config); `--timeout SECONDS` overrides it.
 #
 # Usage: scripts/mutants.sh [CARGO-MUTANTS ARGS...]   (all arguments go to cargo mutants)
