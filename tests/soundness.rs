@@ -15,8 +15,9 @@
 //! - the certificate functions at their own thresholds (issue 13's surviving mutants): the
 //!   cells FREE label on the polygons, the McCarthy cover test at an uncovered power centre
 //!   (every scale, far from the origin), hole removal keeping small free pockets (also those
-//!   free by less than the tolerance, and right-angled ones), and the join with infinity of
-//!   triangles that reach the other slice's outer region.
+//!   free by less than the tolerance, and right-angled ones), the join with infinity of
+//!   triangles that reach the other slice's outer region, joins kept for a free point of the
+//!   common part, and point location in the triangle that holds the point.
 
 use cagebench::collision::BallModel;
 use cagebench::families::{build_family, load_scene, slot_escape_path};
