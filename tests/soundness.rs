@@ -1296,6 +1296,59 @@ fn cells_polygon_free_labels_hold_at_sampled_configurations() {
     assert!(free > 2000, "{free}");
 }
 
+/// The McCarthy one-ball shortcut needs every vertex inside the ball with its margin: a
+/// simplex whose farthest vertex lies just outside the big ball of another vertex (by half
+/// the margin), the other balls tiny, has free points near that vertex, and must not be
+/// called covered. The free witness (on an edge, between the tiny ball and the big sphere)
+/// is checked by independent code; scales 1e-3, 1, 1e3, also far from the origin.
+#[test]
+fn mccarthy_one_ball_shortcut_refuses_a_vertex_just_outside() {
+    use cagebench::baselines::mccarthy::coverage::simplex_covered;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(47);
+    let dist2 = |q: &[f64; 3], x: &[f64; 3]| (0..3).map(|a| (q[a] - x[a]).powi(2)).sum::<f64>();
+    let mut tested = 0;
+    for case in 0..3000 {
+        let scale = [1e-3, 1.0, 1e3][case % 3];
+        let offset = if case % 5 == 0 { 1e3 * scale } else { 0.0 };
+        let k = 3 + (case / 3) % 2;
+        let xs: Vec<[f64; 3]> = (0..k)
+            .map(|_| [0, 1, 2].map(|_| offset + scale * rng.random_range(0.0..1.0)))
+            .collect();
+        let mut d2: f64 = 0.0;
+        for i in 0..k {
+            for j in 0..i {
+                d2 = d2.max(dist2(&xs[i], &xs[j]));
+            }
+        }
+        // Ball 0 reaches just short of its farthest vertex l; the rest must be well inside.
+        let far: Vec<f64> = (1..k).map(|m| dist2(&xs[m], &xs[0])).collect();
+        let l = 1
+            + (0..k - 1)
+                .max_by(|&a, &b| far[a].total_cmp(&far[b]))
+                .unwrap();
+        let r0sq = dist2(&xs[l], &xs[0]) - 0.5e-5 * d2;
+        if (1..k).any(|m| m != l && dist2(&xs[m], &xs[0]) > r0sq - 1e-4 * d2) {
+            continue;
+        }
+        let tiny = 1e-7 * d2.sqrt();
+        let mut rs = vec![tiny; k];
+        rs[0] = r0sq.sqrt();
+        // A free point: on the edge from x_l to another vertex, 3 tiny radii from x_l.
+        let m = (1..k).find(|&m| m != l).unwrap();
+        let len = dist2(&xs[m], &xs[l]).sqrt();
+        let q = [0, 1, 2].map(|a| xs[l][a] + 3.0 * tiny / len * (xs[m][a] - xs[l][a]));
+        if (0..k).any(|i| dist2(&q, &xs[i]) < rs[i] * rs[i]) {
+            continue;
+        }
+        tested += 1;
+        assert!(
+            !simplex_covered(&xs, &rs),
+            "case {case}: {xs:?} (radii {rs:?}) called covered, {q:?} is in no ball"
+        );
+    }
+    assert!(tested > 1000, "{tested}");
+}
+
 #[test]
 fn mccarthy_coverage_refuses_an_uncovered_power_centre_at_every_scale() {
     use cagebench::baselines::mccarthy::coverage::simplex_covered;
