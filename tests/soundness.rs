@@ -1296,6 +1296,30 @@ fn cells_polygon_free_labels_hold_at_sampled_configurations() {
     assert!(free > 2000, "{free}");
 }
 
+/// A random triangle or tetrahedron in (x, y, rho theta) for McCarthy cover tests: case
+/// `case` picks the scale (1e-3, 1, 1e3, cycling) and the vertex count (3 or 4); `far` moves it
+/// `offset` scales from the origin. Returns the vertices and the largest squared edge.
+fn random_simplex(
+    rng: &mut rand_chacha::ChaCha8Rng,
+    case: usize,
+    far: bool,
+    offset: f64,
+) -> (Vec<[f64; 3]>, f64) {
+    let scale = [1e-3, 1.0, 1e3][case % 3];
+    let offset = if far { offset * scale } else { 0.0 };
+    let k = 3 + (case / 3) % 2;
+    let xs: Vec<[f64; 3]> = (0..k)
+        .map(|_| [0, 1, 2].map(|_| offset + scale * rng.random_range(0.0..1.0)))
+        .collect();
+    let mut d2: f64 = 0.0;
+    for i in 0..k {
+        for j in 0..i {
+            d2 = d2.max((0..3).map(|a| (xs[i][a] - xs[j][a]).powi(2)).sum::<f64>());
+        }
+    }
+    (xs, d2)
+}
+
 /// The McCarthy one-ball shortcut needs every vertex inside the ball with its margin: a
 /// simplex whose farthest vertex lies just outside the big ball of another vertex (by half
 /// the margin), the other balls tiny, has free points near that vertex, and must not be
@@ -1308,18 +1332,8 @@ fn mccarthy_one_ball_shortcut_refuses_a_vertex_just_outside() {
     let dist2 = |q: &[f64; 3], x: &[f64; 3]| (0..3).map(|a| (q[a] - x[a]).powi(2)).sum::<f64>();
     let mut tested = 0;
     for case in 0..3000 {
-        let scale = [1e-3, 1.0, 1e3][case % 3];
-        let offset = if case % 5 == 0 { 1e3 * scale } else { 0.0 };
-        let k = 3 + (case / 3) % 2;
-        let xs: Vec<[f64; 3]> = (0..k)
-            .map(|_| [0, 1, 2].map(|_| offset + scale * rng.random_range(0.0..1.0)))
-            .collect();
-        let mut d2: f64 = 0.0;
-        for i in 0..k {
-            for j in 0..i {
-                d2 = d2.max(dist2(&xs[i], &xs[j]));
-            }
-        }
+        let (xs, d2) = random_simplex(&mut rng, case, case % 5 == 0, 1e3);
+        let k = xs.len();
         // Ball 0 reaches just short of its farthest vertex l; the rest must be well inside.
         let far: Vec<f64> = (1..k).map(|m| dist2(&xs[m], &xs[0])).collect();
         let l = 1
@@ -1360,18 +1374,8 @@ fn mccarthy_coverage_refuses_an_uncovered_power_centre_at_every_scale() {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(41);
     let (mut uncovered, mut claims) = (0, 0);
     for case in 0..3000 {
-        let scale = [1e-3, 1.0, 1e3][case % 3];
-        let offset = if case % 7 == 0 { 1e4 * scale } else { 0.0 };
-        let k = 3 + (case / 3) % 2;
-        let xs: Vec<[f64; 3]> = (0..k)
-            .map(|_| [0, 1, 2].map(|_| offset + scale * rng.random_range(0.0..1.0)))
-            .collect();
-        let mut d2: f64 = 0.0;
-        for i in 0..k {
-            for j in 0..i {
-                d2 = d2.max((0..3).map(|a| (xs[i][a] - xs[j][a]).powi(2)).sum::<f64>());
-            }
-        }
+        let (xs, d2) = random_simplex(&mut rng, case, case % 7 == 0, 1e4);
+        let k = xs.len();
         let mut w: Vec<f64> = (0..k).map(|_| rng.random_range(0.15..1.0)).collect();
         let sum: f64 = w.iter().sum();
         w.iter_mut().for_each(|x| *x /= sum);

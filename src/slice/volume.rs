@@ -234,6 +234,14 @@ enum Side {
     Upper,
 }
 
+/// Reused buffers of [`power_pieces_area`] (it runs for most cells near the union's boundary).
+#[derive(Default)]
+struct Scratch {
+    poly: Vec<[f64; 2]>,
+    out: Vec<[f64; 2]>,
+    rel: Vec<Circle>,
+}
+
 /// Cells touched by at most this many discs are measured exactly by power-cell clipping
 /// ([`power_pieces_area`]) instead of being subdivided.
 pub const POWER_CLIP_MAX: usize = 32;
@@ -320,7 +328,7 @@ fn power_pieces_area(
     discs: &[Circle],
     touching: &[u32],
     side: Side,
-    scratch: &mut [Vec<[f64; 2]>; 2],
+    scratch: &mut Scratch,
 ) -> (f64, f64) {
     let c = [
         (t[0][0] + t[1][0] + t[2][0]) / 3.0,
@@ -334,24 +342,20 @@ fn power_pieces_area(
         * (1.0 + 4.0 * EPS);
     let mut m = magnitude(t).max(c[0].abs()).max(c[1].abs());
     let per = perimeter(t);
-    let mut rel: Vec<Circle> = touching
-        .iter()
-        .map(|&k| {
-            let d = discs[k as usize];
-            m = m.max(d.q[0].abs()).max(d.q[1].abs());
-            Circle {
-                q: [d.q[0] - c[0], d.q[1] - c[1]],
-                rho: d.rho,
-            }
-        })
-        .collect();
+    let Scratch { poly, out, rel } = scratch;
+    rel.clear();
+    rel.extend(touching.iter().map(|&k| {
+        let d = discs[k as usize];
+        m = m.max(d.q[0].abs()).max(d.q[1].abs());
+        Circle {
+            q: [d.q[0] - c[0], d.q[1] - c[1]],
+            rho: d.rho,
+        }
+    }));
     let sign = match side {
         Side::Lower => 1.0,
         Side::Upper => -1.0,
     };
-    // Nearly concentric pairs (centres closer than 4 sqrt(mu)) would move their radical line
-    // by `mu / 2d`, a wide strip: the smaller disc goes, and on the lower side the larger one
-    // grows to hold it (by at most the distance, rounded up); the upper side may drop discs.
     // Most dominant first (lowest power at the centroid): the pieces of dominated discs then
     // empty after a few cuts.
     rel.sort_unstable_by(|a, b| {
@@ -359,7 +363,10 @@ fn power_pieces_area(
         let pb = b.q[0] * b.q[0] + b.q[1] * b.q[1] - b.rho * b.rho;
         pa.total_cmp(&pb)
     });
-    let mu = radical_margin(&rel, x_max, m);
+    let mu = radical_margin(rel, x_max, m);
+    // Nearly concentric pairs (centres closer than 4 sqrt(mu)) would move their radical line
+    // by `mu / 2d`, a wide strip: the smaller disc goes, and on the lower side the larger one
+    // grows to hold it (by at most the distance, rounded up); the upper side may drop discs.
     let mut i = 0;
     while i < rel.len() {
         let mut j = i + 1;
@@ -383,8 +390,6 @@ fn power_pieces_area(
         }
         i += 1;
     }
-    let (poly, out) = scratch.split_at_mut(1);
-    let (poly, out) = (&mut poly[0], &mut out[0]);
     let mut total = 0.0;
     let mut err = 2.0 * EPS * m * (1.0 + 3.0 * rel.len() as f64) * per;
     for (i, a) in rel.iter().enumerate() {
@@ -434,7 +439,7 @@ fn cell_minus_discs(
     tol: f64,
     side: Side,
     pool: &mut [Vec<u32>],
-    scratch: &mut [Vec<[f64; 2]>; 2],
+    scratch: &mut Scratch,
     acc: &mut Acc,
 ) {
     let area = tri_area(t);
@@ -477,17 +482,15 @@ fn cell_minus_discs(
         acc.err += own_err;
         acc.terms += 2;
     } else if touching.len() > 1 && touching.len() <= POWER_CLIP_MAX {
-        // A few discs, or the depth limit: exact up to the margins, by power cells.
+        // A few discs: exact up to the margins, by power cells; the other side gets the
+        // trivial bound (0 for the lower, the area for the upper).
         let (covered, err) = power_pieces_area(t, discs, &touching, side, scratch);
         match side {
             Side::Lower => {
                 acc.lower += (area - covered).max(0.0);
                 acc.upper += area;
             }
-            Side::Upper => {
-                acc.lower += 0.0;
-                acc.upper += (area - covered).max(0.0);
-            }
+            Side::Upper => acc.upper += (area - covered).max(0.0),
         }
         acc.err += err + own_err;
         acc.terms += 2 + 2 * touching.len() as u64;
@@ -623,7 +626,7 @@ impl VolumeGeometry<'_> {
         let mut idx: Vec<u32> = Vec::new();
         // pool[0] serves the root cell (depth `depth`), pool[depth] the deepest.
         let mut pool: Vec<Vec<u32>> = vec![Vec::new(); depth as usize + 1];
-        let mut scratch = [Vec::new(), Vec::new()];
+        let mut scratch = Scratch::default();
         for (t, ps) in tris.iter().zip(pairs) {
             grown.clear();
             shrunk.clear();
@@ -782,7 +785,7 @@ mod tests {
             }
             let k = discs.len();
             let idx: Vec<u32> = (0..k as u32).collect();
-            let mut scratch = [Vec::new(), Vec::new()];
+            let mut scratch = Scratch::default();
             let (hi, e_hi) = power_pieces_area(&t, &discs, &idx, Side::Lower, &mut scratch);
             let (lo, e_lo) = power_pieces_area(&t, &discs, &idx, Side::Upper, &mut scratch);
             // Grid count of the union in the triangle, relative to the first vertex.
@@ -842,7 +845,7 @@ mod tests {
         let mut last = (0.0, f64::INFINITY);
         for depth in [0, 2, 4, 6, 8] {
             let (mut low, mut up) = (Acc::default(), Acc::default());
-            let mut scratch = [Vec::new(), Vec::new()];
+            let mut scratch = Scratch::default();
             for t in &sq {
                 let mut pool = vec![Vec::new(); depth as usize + 1];
                 for (side, acc) in [(Side::Lower, &mut low), (Side::Upper, &mut up)] {
