@@ -7,23 +7,46 @@ use rstar::{RTree, SelectionFunction, AABB};
 
 type Entry = GeomWithData<[f64; 2], usize>;
 
-/// Selects the entries within `reach` of a triangle.
+/// Selects the entries within `reach` of a triangle. Boxes and points are first tested
+/// against the triangle's bounding box grown by the reach (a few comparisons, no rounding
+/// beyond the reach's own margin), then by their distance to the triangle.
 struct NearTriangle {
     t: [[f64; 2]; 3],
     reach: f64,
+    lo: [f64; 2],
+    hi: [f64; 2],
+}
+
+impl NearTriangle {
+    fn new(t: [[f64; 2]; 3], reach: f64) -> Self {
+        let lo = [0, 1].map(|k| t[0][k].min(t[1][k]).min(t[2][k]));
+        let hi = [0, 1].map(|k| t[0][k].max(t[1][k]).max(t[2][k]));
+        NearTriangle { t, reach, lo, hi }
+    }
+
+    /// Whether the box `[lo, hi]` comes within `r` of the triangle's bounding box (per axis).
+    fn box_near(&self, lo: [f64; 2], hi: [f64; 2], r: f64) -> bool {
+        (0..2).all(|k| lo[k] <= self.hi[k] + r && hi[k] >= self.lo[k] - r)
+    }
 }
 
 impl SelectionFunction<Entry> for NearTriangle {
     fn should_unpack_parent(&self, envelope: &AABB<[f64; 2]>) -> bool {
         let (lo, hi) = (envelope.lower(), envelope.upper());
+        let r = self.reach * (1.0 + 1e-9);
+        if !self.box_near(lo, hi, r) {
+            return false;
+        }
         let c = [0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1])];
-        let half = 0.5 * (hi[0] - lo[0]).hypot(hi[1] - lo[1]);
+        let half = 0.5 * ((hi[0] - lo[0]).powi(2) + (hi[1] - lo[1]).powi(2)).sqrt();
         let r = (self.reach + half) * (1.0 + 1e-9);
         point_triangle_distance2(&self.t, c) <= r * r
     }
 
     fn should_unpack_leaf(&self, leaf: &Entry) -> bool {
-        point_triangle_distance2(&self.t, *leaf.geom()) <= self.reach * self.reach
+        let p = *leaf.geom();
+        self.box_near(p, p, self.reach * (1.0 + 1e-9))
+            && point_triangle_distance2(&self.t, p) <= self.reach * self.reach
     }
 }
 
@@ -123,7 +146,7 @@ impl BallModel {
     ) -> impl Iterator<Item = &'a Disc> {
         let reach = dist.max(0.0) * (1.0 + 1e-9) + 1e-300;
         self.tree
-            .locate_with_selection_function(NearTriangle { t: *t, reach })
+            .locate_with_selection_function(NearTriangle::new(*t, reach))
             .map(|e| &self.obstacles[e.data])
     }
 

@@ -104,6 +104,13 @@ struct Pair {
     lever: f64,
 }
 
+/// An object disc's offset `Rot(mid) Y` at a slice's middle orientation and its lever `|Y|`.
+#[derive(Clone, Copy, Debug)]
+struct Arm {
+    rot: [f64; 2],
+    lever: f64,
+}
+
 /// A disc `B(q, rho)` in the plane.
 #[derive(Clone, Copy, Debug)]
 struct Circle {
@@ -540,33 +547,43 @@ pub struct VolumeGeometry<'a> {
 }
 
 impl VolumeGeometry<'_> {
-    /// Every obstacle-object pair whose collision disc may touch the triangle at some
-    /// orientation of `sl`, grown by up to half the slice width times the lever.
-    fn pairs_near(&self, t: &[[f64; 2]; 3], sl: &SliceInterval) -> Vec<Pair> {
-        let mid = 0.5 * (sl.lo + sl.hi);
-        let (s, co) = mid.sin_cos();
+    /// Every obstacle-object pair whose collision disc may touch the triangle in some
+    /// sub-interval of `sl`. `arms` holds, per object disc, `Rot(mid) Y` and the lever `|Y|`
+    /// ([`Self::arms`]).
+    fn pairs_near(&self, t: &[[f64; 2]; 3], sl: &SliceInterval, arms: &[Arm]) -> Vec<Pair> {
         let w = sl.width();
         let r_max = self.ball.max_obstacle_radius();
         let mut out = Vec::new();
-        for d in self.object {
-            let lever = d.x.hypot(d.y);
-            // |theta - mid| <= w / 2 moves the collision centre X - Rot(theta) Y by at most
-            // (w / 2) lever from X - Rot(mid) Y, the grown radius adds at most (w / 2) lever
-            // more, and a disc counts as touching a cell within its radius + 2 tol: so X lies
-            // within this reach of the triangle shifted by Rot(mid) Y.
-            let (ox, oy) = (co * d.x - s * d.y, s * d.x + co * d.y);
-            let moved = t.map(|v| [v[0] + ox, v[1] + oy]);
-            let reach = d.r + r_max + w * lever + 4.0 * self.tol;
+        for (d, arm) in self.object.iter().zip(arms) {
+            // A sub-interval of half-width h centred at psi has |psi - mid| + h <= w / 2 (times
+            // 1 + 4 eps, h's rounding up): its collision centre X - Rot(psi) Y lies within
+            // |psi - mid| lever of X - Rot(mid) Y, its grown radius is r + h lever + tol, and a
+            // disc counts as touching a cell within that radius + 2 tol. So a pair that touches
+            // a cell has X within this reach of the triangle shifted by Rot(mid) Y.
+            let moved = t.map(|v| [v[0] + arm.rot[0], v[1] + arm.rot[1]]);
+            let reach = d.r + r_max + 0.5 * w * arm.lever * (1.0 + 1e-9) + 4.0 * self.tol;
             for o in self.ball.obstacles_near_triangle(&moved, reach) {
                 out.push(Pair {
                     x: [o.x, o.y],
                     y: [d.x, d.y],
                     r: d.r + o.r,
-                    lever,
+                    lever: arm.lever,
                 });
             }
         }
         out
+    }
+
+    /// Per object disc, its offset `Rot(mid) Y` at the slice's middle and its lever `|Y|`.
+    fn arms(&self, sl: &SliceInterval) -> Vec<Arm> {
+        let (s, co) = (0.5 * (sl.lo + sl.hi)).sin_cos();
+        self.object
+            .iter()
+            .map(|d| Arm {
+                rot: [co * d.x - s * d.y, s * d.x + co * d.y],
+                lever: d.x.hypot(d.y),
+            })
+            .collect()
     }
 
     /// Bounds (area x radians) on the component's free volume over one slice, for the free
@@ -577,7 +594,8 @@ impl VolumeGeometry<'_> {
         tris: impl Iterator<Item = &'t FreeTriangle>,
     ) -> SliceVolume {
         let tris: Vec<[[f64; 2]; 3]> = tris.map(|t| t.p).collect();
-        let pairs: Vec<Vec<Pair>> = tris.iter().map(|t| self.pairs_near(t, sl)).collect();
+        let arms = self.arms(sl);
+        let pairs: Vec<Vec<Pair>> = tris.iter().map(|t| self.pairs_near(t, sl, &arms)).collect();
         self.node(sl, &tris, &pairs, 0, 0)
     }
 
