@@ -17,7 +17,8 @@
 //!   (every scale, far from the origin), hole removal keeping small free pockets (also those
 //!   free by less than the tolerance, and right-angled ones), the join with infinity of
 //!   triangles that reach the other slice's outer region, joins kept for a free point of the
-//!   common part, and point location in the triangle that holds the point.
+//!   common part, point location in the triangle that holds the point, and the motion bounds
+//!   against sampled motions (attained by a pure rotation).
 
 use cagebench::collision::BallModel;
 use cagebench::families::{build_family, load_scene, slot_escape_path};
@@ -1665,5 +1666,83 @@ fn adjacent_slices_include_the_seam_for_every_count() {
             pairs.iter().all(|&(a, b)| a < s && b < s && a != b),
             "{s}: {pairs:?}"
         );
+    }
+}
+
+/// The motion bounds of METHOD.md section 1 (`motion_bound`, its linear form, and
+/// `rotation_displacement` with `angle_distance` under them), against the displacement of
+/// object points along the straight interpolation computed here: the translation linear, the
+/// rotation along the shorter arc. Angles are drawn over several turns, so the seam and
+/// differences above pi occur. For a pure rotation the farthest point moves exactly the chord,
+/// so the bound must also be attained there (a larger bound is sound but loose).
+#[test]
+fn motion_bounds_hold_and_are_attained_by_a_pure_rotation() {
+    use cagebench::geometry::{motion_bound, motion_bound_linear, rotation_displacement};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(13);
+    let at = |p: &Pose, q: [f64; 2]| {
+        let (s, c) = p.theta.sin_cos();
+        [p.x + c * q[0] - s * q[1], p.y + s * q[0] + c * q[1]]
+    };
+    for case in 0..400 {
+        let rho = rng.random_range(0.1..10.0);
+        let a = Pose::new(
+            rng.random_range(-5.0..5.0),
+            rng.random_range(-5.0..5.0),
+            rng.random_range(-4.0 * TAU..4.0 * TAU),
+        );
+        let pure = case % 2 == 0;
+        let b = Pose::new(
+            if pure {
+                a.x
+            } else {
+                a.x + rng.random_range(-3.0..3.0)
+            },
+            if pure {
+                a.y
+            } else {
+                a.y + rng.random_range(-3.0..3.0)
+            },
+            rng.random_range(-4.0 * TAU..4.0 * TAU),
+        );
+        // The signed shorter turn from a to b, in [-pi, pi).
+        let turn = (b.theta - a.theta + PI).rem_euclid(TAU) - PI;
+        let bound = motion_bound(&a, &b, rho);
+        let linear = motion_bound_linear(&a, &b, rho);
+        let mut worst = 0.0f64;
+        for k in 0..24 {
+            let phi = TAU * k as f64 / 24.0;
+            let q = [rho * phi.cos(), rho * phi.sin()];
+            let start = at(&a, q);
+            for i in 0..=200 {
+                let s = i as f64 / 200.0;
+                let p = Pose::new(
+                    a.x + s * (b.x - a.x),
+                    a.y + s * (b.y - a.y),
+                    a.theta + s * turn,
+                );
+                let now = at(&p, q);
+                let moved = (now[0] - start[0]).hypot(now[1] - start[1]);
+                worst = worst.max(moved);
+                assert!(
+                    moved <= bound * (1.0 + 1e-12) + 1e-12 && bound <= linear * (1.0 + 1e-12),
+                    "{case}: {a:?} -> {b:?}, rho {rho}: a point moved {moved} > {bound} \
+                     (linear {linear})"
+                );
+            }
+        }
+        let chord = rotation_displacement(turn, rho);
+        assert!(
+            (chord - 2.0 * (0.5 * turn).sin().abs() * rho).abs() <= 1e-12 * rho,
+            "{case}: chord of {turn}: {chord}"
+        );
+        if pure {
+            // The farthest point moves the chord at the end of the turn (24 directions hold
+            // one within 7.5 degrees of the worst one, whose chord is the same: all points at
+            // distance rho move the same under a pure rotation).
+            assert!(
+                bound <= worst * (1.0 + 1e-9) + 1e-12,
+                "{case}: {a:?} -> {b:?}: bound {bound} above the largest motion {worst}"
+            );
+        }
     }
 }
