@@ -18,7 +18,8 @@
 //!   free by less than the tolerance, and right-angled ones), the join with infinity of
 //!   triangles that reach the other slice's outer region, joins kept for a free point of the
 //!   common part, point location in the triangle that holds the point, and the motion bounds
-//!   against sampled motions (attained by a pure rotation).
+//!   against sampled motions (attained by a pure rotation), and triangles of adjacent slices
+//!   that only touch counting as overlapping (closed regions).
 
 use cagebench::collision::BallModel;
 use cagebench::families::{build_family, load_scene, slot_escape_path};
@@ -1744,5 +1745,69 @@ fn motion_bounds_hold_and_are_attained_by_a_pure_rotation() {
                 "{case}: {a:?} -> {b:?}: bound {bound} above the largest motion {worst}"
             );
         }
+    }
+}
+
+/// Cross-slice joins use closed regions (METHOD.md section 2, step 5: contact is free, so two
+/// triangles that only touch, along an edge or at a vertex, overlap). Integer coordinates times
+/// a power of two make the contact exact, near the origin and at 2^20; the vertex pair moved
+/// apart by an exact small step must not overlap.
+#[test]
+fn triangles_that_only_touch_overlap() {
+    use cagebench::slice::graph::triangles_overlap;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(57);
+    let ccw = |t: [[f64; 2]; 3]| {
+        let o =
+            (t[1][0] - t[0][0]) * (t[2][1] - t[0][1]) - (t[1][1] - t[0][1]) * (t[2][0] - t[0][0]);
+        if o > 0.0 {
+            t
+        } else {
+            [t[0], t[2], t[1]]
+        }
+    };
+    let mut tried = 0;
+    while tried < 2000 {
+        let off = if tried % 2 == 0 { 0.0 } else { 1048576.0 };
+        let scale = [0.25, 1.0, 8.0][tried % 3];
+        let mut pt = || {
+            [
+                off + scale * rng.random_range(-20i32..20) as f64,
+                off + scale * rng.random_range(-20i32..20) as f64,
+            ]
+        };
+        let (p, q, r, s) = (pt(), pt(), pt(), pt());
+        // a = pqr and b = p q s with s on the other side of pq: they share the edge pq.
+        let side = |x: [f64; 2]| (q[0] - p[0]) * (x[1] - p[1]) - (q[1] - p[1]) * (x[0] - p[0]);
+        if side(r) == 0.0 || side(s) == 0.0 || (side(r) > 0.0) == (side(s) > 0.0) {
+            continue;
+        }
+        tried += 1;
+        let a = ccw([p, q, r]);
+        let edge = ccw([p, q, s]);
+        assert!(triangles_overlap(&a, &edge), "shared edge: {a:?} {edge:?}");
+        assert!(triangles_overlap(&edge, &a), "shared edge: {edge:?} {a:?}");
+        // a's point reflection through its vertex p: two convex sets symmetric about an
+        // extreme point of one meet at that point alone.
+        let refl = |x: [f64; 2]| [2.0 * p[0] - x[0], 2.0 * p[1] - x[1]];
+        let vertex = ccw([p, refl(r), refl(q)]);
+        assert!(
+            triangles_overlap(&a, &vertex),
+            "shared vertex: {a:?} {vertex:?}"
+        );
+        assert!(
+            triangles_overlap(&vertex, &a),
+            "shared vertex: {vertex:?} {a:?}"
+        );
+        // The reflected triangle moved by -(q - p + r - p) / 8 (exact), into the interior of
+        // the opposite cone of a at p: a positive gap, so they are apart.
+        let d = [
+            (q[0] - p[0] + r[0] - p[0]) / 8.0,
+            (q[1] - p[1] + r[1] - p[1]) / 8.0,
+        ];
+        let moved = vertex.map(|v| [v[0] - d[0], v[1] - d[1]]);
+        assert!(
+            !triangles_overlap(&a, &moved) && !triangles_overlap(&moved, &a),
+            "apart: {a:?} {moved:?}"
+        );
     }
 }
