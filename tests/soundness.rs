@@ -887,20 +887,18 @@ fn pruned_discs_and_the_hole_test_follow_the_full_collision_set() {
     }
 }
 
-#[test]
-fn cells_labels_hold_at_sampled_configurations() {
+/// FULL leaves collide everywhere and FREE leaves are free everywhere (ball model), at sampled
+/// configurations of each leaf's closed box (corners included).
+fn assert_cells_labels(scene: &Scene, min_cell: f64, seed: u64) {
     use cagebench::baselines::cells::{CellMethod, Label};
-    // FULL leaves collide everywhere and FREE leaves are free everywhere (ball model), at
-    // sampled configurations of each leaf's closed box (corners included).
-    let scene = unequal_grid(5, &[]);
-    let ball = BallModel::new(&scene);
+    let ball = BallModel::new(scene);
     let sol = CellMethod::default()
-        .prepare_cells(&scene, &params(&[("min_cell", "0.1")]))
+        .prepare_cells(scene, &params(&[("min_cell", &min_cell.to_string())]))
         .unwrap()
         .build_cells(1)
         .unwrap();
     let f = &sol.sub.frame;
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(6);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let (mut full, mut free) = (0, 0);
     for (i, leaf) in sol.sub.leaves.iter().enumerate() {
         if leaf.label == Label::Mixed || i % 3 != 0 {
@@ -920,20 +918,38 @@ fn cells_labels_hold_at_sampled_configurations() {
                     full += 1;
                     assert!(
                         d < 0.0,
-                        "FULL leaf {i} has a free configuration {q:?} ({d})"
+                        "{}: FULL leaf {i} has a free configuration {q:?} ({d})",
+                        scene.name
                     );
                 }
                 _ => {
                     free += 1;
                     assert!(
                         d > 0.0,
-                        "FREE leaf {i} has a colliding configuration {q:?} ({d})"
+                        "{}: FREE leaf {i} has a colliding configuration {q:?} ({d})",
+                        scene.name
                     );
                 }
             }
         }
     }
-    assert!(full > 1000 && free > 1000, "{full} {free}");
+    assert!(full > 1000 && free > 1000, "{}: {full} {free}", scene.name);
+}
+
+#[test]
+fn cells_labels_hold_at_sampled_configurations() {
+    assert_cells_labels(&unequal_grid(5, &[]), 0.1, 6);
+    // The same grid 100 times larger: boxes with half-extents far above 1 are labelled, where
+    // a motion bound that grows too slowly with the extent (a sum for a square) shows.
+    let small = unequal_grid(5, &[]);
+    let grow = |d: &Disc| Disc::new(100.0 * d.x, 100.0 * d.y, 100.0 * d.r);
+    let large = disc_scene(
+        "unequal-grid-x100",
+        small.obstacles.discs.iter().map(grow).collect(),
+        small.object.discs.iter().map(grow).collect(),
+        &[],
+    );
+    assert_cells_labels(&large, 0.1, 7);
 }
 
 #[test]
