@@ -19,7 +19,8 @@
 //!   triangles that reach the other slice's outer region, joins kept for a free point of the
 //!   common part, point location in the triangle that holds the point, and the motion bounds
 //!   against sampled motions (attained by a pure rotation), and triangles of adjacent slices
-//!   that only touch counting as overlapping (closed regions).
+//!   that only touch counting as overlapping (closed regions); the cells labels on a scene
+//!   100 times larger, and the McCarthy union depth against rays to the free space.
 
 use cagebench::collision::BallModel;
 use cagebench::families::{build_family, load_scene, slot_escape_path};
@@ -1826,4 +1827,107 @@ fn triangles_that_only_touch_overlap() {
             "apart: {a:?} {moved:?}"
         );
     }
+}
+
+/// The McCarthy collision radius with `depth=union` never exceeds the distance from the object
+/// disc's centre to the free space, computed here along 2880 rays: the first exit of each ray
+/// from the union of the grown discs, over all discs, with the ray's intervals merged. The
+/// smallest exit over the rays is at least the true distance, so a radius above it is wrong.
+/// Walls of one to three rows at several spacings (nearest free points in the valleys between
+/// discs, at crossings of circles whose centres are up to twice the radius apart), rows thick
+/// enough that the distance exceeds the search window, and random blobs with free pockets;
+/// every other case ten times larger.
+#[test]
+fn mccarthy_union_depth_never_exceeds_the_distance_to_the_free_space() {
+    use cagebench::baselines::mccarthy::depth::{Depth, Penetration};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(41);
+    let (mut checked, mut deep) = (0, 0);
+    // (spacing, rows, row gap) of a wall; rows = 0: a random blob of 60 discs in a 4 x 3 box
+    // (free pockets inside the union, nearest free points on discs far from the centre).
+    let walls = [
+        (0.2, 1, 0.0),
+        (0.9, 1, 0.0),
+        (1.3, 1, 0.0),
+        (0.9, 2, 0.6),
+        (0.35, 3, 0.3),
+        (1.1, 2, 1.0),
+        (0.0, 0, 0.0),
+        (0.0, 0, 0.0),
+    ];
+    for (case, &(spacing, rows, gap)) in walls.iter().enumerate() {
+        // Every case also at 10 times the size (lengths only, the test's tolerances scale).
+        let scale = if case % 2 == 0 { 1.0 } else { 10.0 };
+        let r_obj = 0.3 * scale;
+        let object = [Disc::new(0.0, 0.0, r_obj)];
+        let mut obstacles = Vec::new();
+        if rows == 0 {
+            for _ in 0..60 {
+                obstacles.push(Disc::new(
+                    scale * rng.random_range(-2.0..2.0),
+                    scale * rng.random_range(-1.5..1.5),
+                    scale * rng.random_range(0.3..0.5),
+                ));
+            }
+        }
+        for row in 0..rows {
+            for k in -12..=12 {
+                let jitter = [rng.random_range(-0.05..0.05), rng.random_range(-0.05..0.05)];
+                obstacles.push(Disc::new(
+                    scale * (spacing * k as f64 + jitter[0] + 0.5 * spacing * row as f64),
+                    scale * (gap * row as f64 + jitter[1]),
+                    scale * rng.random_range(0.45..0.5),
+                ));
+            }
+        }
+        let pen = Penetration::new(&obstacles, &object, Depth::Union, 1e-9 * scale);
+        let grown: Vec<(f64, f64, f64)> =
+            obstacles.iter().map(|d| (d.x, d.y, d.r + r_obj)).collect();
+        let y_hi = if rows == 0 {
+            1.5
+        } else {
+            gap * rows as f64 + 1.0
+        };
+        for _ in 0..150 {
+            let c = [
+                scale * rng.random_range(-2.0..2.0),
+                scale * rng.random_range(-1.5..y_hi),
+            ];
+            let Some(pd) = pen.at(&Pose::new(c[0], c[1], rng.random_range(0.0..TAU))) else {
+                continue;
+            };
+            let mut nearest = f64::INFINITY;
+            for k in 0..2880 {
+                let a = TAU * k as f64 / 2880.0;
+                let u = [a.cos(), a.sin()];
+                // Intervals (t1, t2) of the ray c + t u inside each disc, by their starts.
+                let mut iv: Vec<(f64, f64)> = grown
+                    .iter()
+                    .filter_map(|&(x, y, r)| {
+                        let w = [c[0] - x, c[1] - y];
+                        let b = w[0] * u[0] + w[1] * u[1];
+                        let disc = b * b - (w[0] * w[0] + w[1] * w[1] - r * r);
+                        (disc > 0.0).then(|| (-b - disc.sqrt(), -b + disc.sqrt()))
+                    })
+                    .collect();
+                iv.sort_by(|p, q| p.0.total_cmp(&q.0));
+                let mut t = 0.0f64;
+                for &(t1, t2) in &iv {
+                    if t1 < t && t < t2 {
+                        t = t2;
+                    }
+                }
+                nearest = nearest.min(t);
+            }
+            assert!(
+                pd <= nearest * (1.0 + 1e-9) + 1e-9 * scale,
+                "case {case} (spacing {spacing}, {rows} rows, scale {scale}): centre {c:?} has \
+                 radius {pd}, but a ray leaves the union after {nearest}"
+            );
+            checked += 1;
+            if nearest > r_obj + 0.5 * scale {
+                deep += 1;
+            }
+        }
+    }
+    assert!(checked > 300 && deep > 10, "{checked} {deep}");
 }
