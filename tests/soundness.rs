@@ -141,7 +141,7 @@ fn objects() -> Vec<(&'static str, Vec<Disc>)> {
 #[test]
 fn every_core_disc_lies_inside_its_object_disc_over_its_whole_slice() {
     let obstacle = vec![Disc::new(100.0, 0.0, 1.0)];
-    let mut checked = 0;
+    let (mut checked, mut paper) = (0, 0);
     for (name, discs) in objects() {
         let scene = disc_scene(name, obstacle.clone(), discs, &[]);
         let mut settings = Vec::new();
@@ -206,9 +206,12 @@ fn every_core_disc_lies_inside_its_object_disc_over_its_whole_slice() {
                 }
             }
             checked += 1;
+            paper += usize::from(given.get("mode").is_some_and(|m| m == "paper"));
         }
     }
     assert!(checked >= 40, "only {checked} partitions checked");
+    // Paper mode is exercised too (a build that refused it would certify nothing there).
+    assert!(paper >= 15, "only {paper} paper-mode partitions checked");
 }
 
 // ---------------------------------------------------------------------------------------------
