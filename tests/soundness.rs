@@ -20,7 +20,8 @@
 //!   common part, point location in the triangle that holds the point, and the motion bounds
 //!   against sampled motions (attained by a pure rotation), and triangles of adjacent slices
 //!   that only touch counting as overlapping (closed regions); the cells labels on a scene
-//!   100 times larger, and the McCarthy union depth against rays to the free space.
+//!   100 times larger, the McCarthy union depth against rays to the free space, and a ring
+//!   object caged around a pole whose free component hole removal must keep.
 
 use cagebench::collision::BallModel;
 use cagebench::families::{build_family, load_scene, slot_escape_path};
@@ -1609,7 +1610,17 @@ fn pocket_field(dist: f64) -> (Scene, Vec<[f64; 2]>) {
 /// point at its centre must be located in a free triangle of every slice (not `None`, which
 /// would mean the pocket was removed as lying in the collision set).
 fn assert_pockets_kept(what: &str, scene: &Scene, centres: &[[f64; 2]]) -> SliceSolution {
-    let sol = build_slice_solution(scene, &params(&[("slices", "2")]), 1).unwrap();
+    assert_pockets_kept_in(what, scene, centres, "2")
+}
+
+/// [`assert_pockets_kept`] with a given slice count.
+fn assert_pockets_kept_in(
+    what: &str,
+    scene: &Scene,
+    centres: &[[f64; 2]],
+    slices: &str,
+) -> SliceSolution {
+    let sol = build_slice_solution(scene, &params(&[("slices", slices)]), 1).unwrap();
     let problems: Vec<String> = (0..sol.slice_count())
         .flat_map(|k| check::check_holes(&sol, k))
         .collect();
@@ -1933,4 +1944,34 @@ fn mccarthy_union_depth_never_exceeds_the_distance_to_the_free_space() {
         }
     }
     assert!(checked > 300 && deep > 10, "{checked} {deep}");
+}
+
+/// A ring of twelve object discs around its reference point, caged around a single pole: with
+/// the reference point inside the pole's disc the ring is free, and its component is bounded
+/// in every slice. Hole removal must keep it (its witness lies in the pole's own disc, which
+/// is not a collision disc: no object disc sits at the reference point).
+#[test]
+fn a_ring_around_a_pole_is_not_a_hole() {
+    // Twelve discs, unevenly spaced so that no two are antipodal: the centre then lies
+    // strictly inside an (acute) triangle of the Delaunay triangulation, whose circumcentre is
+    // the witness.
+    let object: Vec<Disc> = (0..12)
+        .map(|k| {
+            let a = TAU * k as f64 / 12.0 + 0.08 * (k as f64 * 1.7).sin();
+            Disc::new(2.0 * a.cos(), 2.0 * a.sin(), 0.3)
+        })
+        .collect();
+    let scene = disc_scene(
+        "ring-around-a-pole",
+        vec![Disc::new(0.0, 0.0, 0.5)],
+        object,
+        &[Pose::new(0.0, 0.0, 0.0)],
+    );
+    let sol = assert_pockets_kept_in(
+        "ring around a pole",
+        &scene,
+        &[[0.0, 0.0], [0.2, -0.1]],
+        "64",
+    );
+    assert!(sol.slice_count() >= 2, "{} slices", sol.slice_count());
 }
