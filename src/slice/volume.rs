@@ -887,4 +887,108 @@ mod tests {
         }
         assert!(last.1 - last.0 < 1e-3, "{last:?}");
     }
+
+    /// `pairs_near` must return every obstacle-object pair whose grown collision disc, at some
+    /// sub-interval of the slice down to depth 5, comes within its radius + 2 tol of the
+    /// triangle (the widest test `cell_minus_discs` applies to the triangle or a sub-cell of
+    /// it). Checked against all pairs, with long levers and wide slices, at the origin and far
+    /// from it; the cases where only the lever brings a pair within reach must occur, and
+    /// must need most of the lever term, so a shorter reach fails here.
+    #[test]
+    fn pairs_near_returns_every_pair_that_can_touch_a_cell() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(16);
+        let (mut lever_only, mut most_of_lever) = (0usize, 0f64);
+        for case in 0..12 {
+            let off = if case % 3 == 2 { 1e6 } else { 0.0 };
+            let obstacles: Vec<Disc> = (0..60)
+                .map(|_| {
+                    let r = if case % 2 == 0 {
+                        0.4
+                    } else {
+                        rng.random_range(0.1..0.6)
+                    };
+                    Disc::new(
+                        off + rng.random_range(-6.0..6.0),
+                        off + rng.random_range(-6.0..6.0),
+                        r,
+                    )
+                })
+                .collect();
+            let object = vec![
+                Disc::new(0.0, 0.0, 0.3),
+                Disc::new(3.0, 1.0, 0.2),
+                Disc::new(-4.5, 0.5, 0.1),
+            ];
+            let ball = BallModel::from_discs(obstacles.clone(), object.clone());
+            let tol = if off > 0.0 { 1e-7 } else { 1e-9 };
+            let geo = VolumeGeometry {
+                ball: &ball,
+                object: &object,
+                tol,
+                refine: 0,
+            };
+            let lo = rng.random_range(0.0..6.0);
+            let w = [0.05, 0.3, 1.0, 2.5][case % 4];
+            let sl = SliceInterval {
+                phi: lo + 0.5 * w,
+                lo,
+                hi: lo + w,
+            };
+            let arms = geo.arms(&sl);
+            for _ in 0..40 {
+                let c = [
+                    off + rng.random_range(-5.0..5.0),
+                    off + rng.random_range(-5.0..5.0),
+                ];
+                let s = rng.random_range(0.05..1.5);
+                let t = [0, 1, 2].map(|_| {
+                    [
+                        c[0] + rng.random_range(-s..s),
+                        c[1] + rng.random_range(-s..s),
+                    ]
+                });
+                let got: std::collections::BTreeSet<[u64; 4]> = geo
+                    .pairs_near(&t, &sl, &arms)
+                    .iter()
+                    .map(|p| [p.x[0], p.x[1], p.y[0], p.y[1]].map(f64::to_bits))
+                    .collect();
+                for o in &obstacles {
+                    for d in &object {
+                        let r = o.r + d.r;
+                        let lever = d.x.hypot(d.y);
+                        let centre = |psi: f64| {
+                            let (sn, co) = psi.sin_cos();
+                            [o.x - (co * d.x - sn * d.y), o.y - (sn * d.x + co * d.y)]
+                        };
+                        let mut needed = false;
+                        for a in 0..=5u32 {
+                            let n = 1u64 << a;
+                            let h = 0.5 * w / n as f64;
+                            for j in 0..n {
+                                let psi = lo + (2 * j + 1) as f64 * h;
+                                let near = r + h * lever + 3.0 * tol;
+                                needed |= point_triangle_distance2(&t, centre(psi)) < near * near;
+                            }
+                        }
+                        if !needed {
+                            continue;
+                        }
+                        let key = [o.x, o.y, d.x, d.y].map(f64::to_bits);
+                        assert!(
+                            got.contains(&key),
+                            "case {case}: pair {o:?} {d:?} missed for {t:?}"
+                        );
+                        let dm = point_triangle_distance2(&t, centre(sl.phi)).sqrt();
+                        if dm > r + 4.0 * tol {
+                            lever_only += 1;
+                            most_of_lever = most_of_lever.max((dm - r) / (0.5 * w * lever));
+                        }
+                    }
+                }
+            }
+        }
+        assert!(lever_only > 50, "{lever_only}");
+        assert!(most_of_lever > 0.9, "{most_of_lever}");
+    }
 }
