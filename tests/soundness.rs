@@ -20,8 +20,10 @@
 //!   common part, point location in the triangle that holds the point, and the motion bounds
 //!   against sampled motions (attained by a pure rotation), and triangles of adjacent slices
 //!   that only touch counting as overlapping (closed regions); the cells labels on a scene
-//!   100 times larger, the McCarthy union depth against rays to the free space, and a ring
-//!   object caged around a pole whose free component hole removal must keep.
+//!   100 times larger, the McCarthy union depth against rays to the free space (also across
+//!   gaps thinner than a large tolerance), no free pose in a McCarthy covered tetrahedron at a
+//!   large tolerance, and a ring object caged around a pole whose free component hole removal
+//!   must keep.
 
 use cagebench::collision::BallModel;
 use cagebench::families::{build_family, load_scene, slot_escape_path};
@@ -1974,4 +1976,132 @@ fn a_ring_around_a_pole_is_not_a_hole() {
         "64",
     );
     assert!(sol.slice_count() >= 2, "{} slices", sol.slice_count());
+}
+
+/// The McCarthy depth at a large tolerance, where obstacle discs are separated by free gaps
+/// thinner than the tolerance: a boundary point in such a gap is free, and must not be taken
+/// for covered by the disc across the gap (the cover test shrinks that disc by the tolerance).
+/// Checked against the first exit of rays from the union, as above.
+#[test]
+fn mccarthy_union_depth_keeps_gaps_thinner_than_the_tolerance() {
+    use cagebench::baselines::mccarthy::depth::{Depth, Penetration};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(43);
+    let (mut checked, mut near_gap) = (0, 0);
+    for scale in [1.0, 10.0] {
+        let tol = 0.02 * scale;
+        let (r_obs, r_obj) = (0.45 * scale, 0.3 * scale);
+        let rho = r_obs + r_obj;
+        // One row of grown discs with gaps of tol / 2, and a second row whose discs each
+        // touch two of the first row's across a gap of tol / 4.
+        let mut obstacles = Vec::new();
+        let step = 2.0 * rho + 0.5 * tol;
+        for k in -8..=8 {
+            obstacles.push(Disc::new(step * k as f64, 0.0, r_obs));
+        }
+        let lift = ((2.0 * rho + 0.25 * tol).powi(2) - (0.5 * step).powi(2)).sqrt();
+        for k in -8..8 {
+            obstacles.push(Disc::new(step * (k as f64 + 0.5), lift, r_obs));
+        }
+        let object = [Disc::new(0.0, 0.0, r_obj)];
+        let pen = Penetration::new(&obstacles, &object, Depth::Union, tol);
+        for _ in 0..300 {
+            // A centre inside one of the middle discs, biased to the side of a gap.
+            let o = obstacles[rng.random_range(5..12usize)];
+            let a = rng.random_range(0.0..TAU);
+            let d = rho * rng.random_range(0.3..1.0f64).sqrt();
+            let c = [o.x + d * a.cos(), o.y + d * a.sin()];
+            let Some(pd) = pen.at(&Pose::new(c[0], c[1], 0.0)) else {
+                continue;
+            };
+            let mut nearest = f64::INFINITY;
+            for k in 0..2880 {
+                let a = TAU * k as f64 / 2880.0;
+                let u = [a.cos(), a.sin()];
+                let mut t = 0.0f64;
+                // Leave every grown disc the ray is in at t, until none holds it.
+                loop {
+                    let mut moved = false;
+                    for d in &obstacles {
+                        let w = [c[0] + t * u[0] - d.x, c[1] + t * u[1] - d.y];
+                        let b = w[0] * u[0] + w[1] * u[1];
+                        let disc = b * b - (w[0] * w[0] + w[1] * w[1] - rho * rho);
+                        if disc > 0.0 && -b + disc.sqrt() > 1e-12 * scale {
+                            let inside = w[0] * w[0] + w[1] * w[1] < rho * rho;
+                            if inside {
+                                t += -b + disc.sqrt();
+                                moved = true;
+                            }
+                        }
+                    }
+                    if !moved {
+                        break;
+                    }
+                }
+                nearest = nearest.min(t);
+            }
+            assert!(
+                pd <= nearest * (1.0 + 1e-9) + 1e-9 * scale,
+                "scale {scale}: centre {c:?} has radius {pd}, but a ray leaves the union after \
+                 {nearest}"
+            );
+            checked += 1;
+            if nearest < 0.5 * rho {
+                near_gap += 1;
+            }
+        }
+    }
+    assert!(checked > 400 && near_gap > 50, "{checked} {near_gap}");
+}
+
+/// The McCarthy collision balls at a large tolerance: no free configuration (ball-model
+/// clearance above 0, computed independently) lies in a covered tetrahedron. Poses are drawn
+/// close to the collision boundary, where a ball that outgrows its certified radius would
+/// reach.
+#[test]
+fn mccarthy_covered_tetrahedra_hold_no_free_pose_at_a_large_tolerance() {
+    use cagebench::baselines::mccarthy::complex::LiftedLocation;
+    use cagebench::baselines::mccarthy::McCarthyPrepared;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(47);
+    let obstacles: Vec<Disc> = (0..14)
+        .map(|_| {
+            Disc::new(
+                rng.random_range(-3.0..3.0),
+                rng.random_range(-3.0..3.0),
+                rng.random_range(0.3..0.7),
+            )
+        })
+        .collect();
+    let object = vec![Disc::new(-0.6, 0.0, 0.3), Disc::new(0.6, 0.0, 0.3)];
+    let scene = disc_scene("mccarthy-tolerance", obstacles, object, &[]);
+    let given = params(&[("samples", "20000"), ("tolerance", "1e-2")]);
+    let sol = McCarthyPrepared::new(&scene, &given)
+        .unwrap()
+        .build_solution(1)
+        .unwrap();
+    let ball = BallModel::new(&scene);
+    let tol = 1e-2 * scene.scale();
+    let b = &scene.bounds;
+    let (mut checked, mut covered) = (0, 0);
+    while checked < 3000 {
+        let p = Pose::new(
+            rng.random_range(b.xmin..b.xmax),
+            rng.random_range(b.ymin..b.ymax),
+            rng.random_range(0.0..TAU),
+        );
+        let c = ball.signed_distance(&p);
+        if c >= 0.0 {
+            if c < 4.0 * tol {
+                checked += 1;
+                assert_ne!(
+                    sol.complex().locate(&sol.lift(&p)),
+                    LiftedLocation::Covered,
+                    "{p:?} is free by {c}, yet in a covered tetrahedron (tol {tol})"
+                );
+            }
+        } else if sol.complex().locate(&sol.lift(&p)) == LiftedLocation::Covered {
+            covered += 1;
+        }
+    }
+    // The test is not vacuous: many colliding poses are in covered tetrahedra.
+    assert!(covered > 500, "{covered}");
 }
