@@ -1439,6 +1439,93 @@ fn mccarthy_coverage_refuses_an_uncovered_power_centre_at_every_scale() {
     assert!(uncovered > 1000 && claims > 100, "{uncovered} {claims}");
 }
 
+/// The McCarthy cover test keeps its documented margin: it requires `min_i pow_i < -eta`
+/// (`eta = 1e-5 D^2`) at every candidate, and its candidates are accurate to about `0.2 eta`,
+/// so a simplex with a point where `min_i pow_i > -0.75 eta` is never called covered. These
+/// simplices were found by a seeded search (a common power at a point within `1e-5` of a
+/// vertex, whose own ball is tiny, the vertex covered deeper by another ball): a candidate
+/// close to a face is dropped only beyond `1 + 1e-5` barycentric, not inside it.
+#[test]
+fn mccarthy_cover_test_keeps_its_margin_near_a_vertex() {
+    use cagebench::baselines::mccarthy::coverage::simplex_covered;
+    let cases: [(&[[f64; 3]], &[f64], [f64; 3]); 3] = [
+        (
+            &[
+                [0.39685613833751826, 0.754888228151138, 0.22695798336222842],
+                [0.9559519484602803, 0.1709607091239434, 0.023363982997736413],
+                [0.8044979340542541, 0.46007466046371626, 0.8237848945806587],
+                [0.7761393502709805, 0.4689569462829086, 0.24943635819929533],
+            ],
+            &[
+                0.4755205226777774,
+                0.415030745451142,
+                0.5751154680054564,
+                0.0019732443926170173,
+            ],
+            [0.7761375605807632, 0.468958199042387, 0.24944119971435294],
+        ),
+        (
+            &[
+                [0.9617768355435137, 0.5181013803767617, 0.02761195569280257],
+                [0.5822884802494214, 0.338695487921359, 0.3430485833349244],
+                [0.33668484224960477, 0.24517770059171692, 0.6024907151146635],
+            ],
+            &[0.5250683374073325, 0.002029973258856087, 0.3693032635264178],
+            [0.5822922751264076, 0.3386972819771791, 0.34304542897410634],
+        ),
+        (
+            &[
+                [1.0336210488515667, 0.07673146457295134, 0.6523455251583209],
+                [0.695430130300464, 0.9080478756569988, 0.31852883810096866],
+                [
+                    0.005258480777737084,
+                    0.23692643325113136,
+                    0.4732845680303088,
+                ],
+                [0.6483778798066676, 0.3745703126226658, 0.6034006093249502],
+            ],
+            &[
+                0.48941499459213017,
+                0.6066010652240821,
+                0.6704305504874121,
+                0.002274157943527125,
+            ],
+            [0.6483727677394641, 0.37457320378751574, 0.603397333523702],
+        ),
+    ];
+    let dist2 = |q: &[f64; 3], x: &[f64; 3]| (0..3).map(|a| (q[a] - x[a]).powi(2)).sum::<f64>();
+    for (i, (xs, rs, p)) in cases.iter().enumerate() {
+        let d2 = xs
+            .iter()
+            .flat_map(|a| xs.iter().map(move |b| dist2(a, b)))
+            .fold(0.0, f64::max);
+        let eta = 1e-5 * d2;
+        let f = xs
+            .iter()
+            .zip(rs.iter())
+            .map(|(x, r)| dist2(p, x) - r * r)
+            .fold(f64::INFINITY, f64::min);
+        // The point is in the simplex (barycentric weights from the search were positive) and
+        // within the margin.
+        assert!(
+            f > -0.75 * eta && f < 0.0,
+            "case {i}: f / eta = {}",
+            f / eta
+        );
+        for m in 0..xs.len() {
+            let mut ys = xs.to_vec();
+            let mut ss = rs.to_vec();
+            ys.rotate_left(m);
+            ss.rotate_left(m);
+            assert!(
+                !simplex_covered(&ys, &ss),
+                "case {i} (vertices rotated by {m}): called covered, yet f / eta = {} at {p:?}",
+                f / eta
+            );
+        }
+    }
+}
+
 #[test]
 fn small_free_pockets_survive_hole_removal() {
     use cagebench::method::Solution;
