@@ -1448,7 +1448,9 @@ fn mccarthy_coverage_refuses_an_uncovered_power_centre_at_every_scale() {
 #[test]
 fn mccarthy_cover_test_keeps_its_margin_near_a_vertex() {
     use cagebench::baselines::mccarthy::coverage::simplex_covered;
-    let cases: [(&[[f64; 3]], &[f64], [f64; 3]); 3] = [
+    // (vertices, radii, a point of the simplex within the margin)
+    type Case<'a> = (&'a [[f64; 3]], &'a [f64], [f64; 3]);
+    let cases: [Case; 3] = [
         (
             &[
                 [0.39685613833751826, 0.754888228151138, 0.22695798336222842],
