@@ -896,11 +896,16 @@ fn pruned_discs_and_the_hole_test_follow_the_full_collision_set() {
 
 /// FULL leaves collide everywhere and FREE leaves are free everywhere (ball model), at sampled
 /// configurations of each leaf's closed box (corners included).
-fn assert_cells_labels(scene: &Scene, min_cell: f64, seed: u64) {
+fn assert_cells_labels(scene: &Scene, min_cell: f64, seed: u64, tolerance: Option<&str>) {
     use cagebench::baselines::cells::{CellMethod, Label};
     let ball = BallModel::new(scene);
+    let min_cell = min_cell.to_string();
+    let mut given = params(&[("min_cell", &min_cell)]);
+    if let Some(t) = tolerance {
+        given.insert("tolerance".into(), t.into());
+    }
     let sol = CellMethod::default()
-        .prepare_cells(scene, &params(&[("min_cell", &min_cell.to_string())]))
+        .prepare_cells(scene, &given)
         .unwrap()
         .build_cells(1)
         .unwrap();
@@ -945,7 +950,11 @@ fn assert_cells_labels(scene: &Scene, min_cell: f64, seed: u64) {
 
 #[test]
 fn cells_labels_hold_at_sampled_configurations() {
-    assert_cells_labels(&unequal_grid(5, &[]), 0.1, 6);
+    assert_cells_labels(&unequal_grid(5, &[]), 0.1, 6, None);
+    // A large certificate margin (a length): FULL and FREE must beat the motion bound by it,
+    // so a label that spends the margin on the wrong side grants configurations free or
+    // colliding by up to 0.05.
+    assert_cells_labels(&unequal_grid(5, &[]), 0.1, 8, Some("0.05"));
     // The same grid 100 times larger: boxes with half-extents far above 1 are labelled, where
     // a motion bound that grows too slowly with the extent (a sum for a square) shows.
     let small = unequal_grid(5, &[]);
@@ -956,7 +965,7 @@ fn cells_labels_hold_at_sampled_configurations() {
         small.object.discs.iter().map(grow).collect(),
         &[],
     );
-    assert_cells_labels(&large, 0.1, 7);
+    assert_cells_labels(&large, 0.1, 7, None);
 }
 
 #[test]
