@@ -2203,3 +2203,48 @@ fn mccarthy_covered_tetrahedra_hold_no_free_pose_at_a_large_tolerance() {
     // The test is not vacuous: many colliding poses are in covered tetrahedra.
     assert!(covered > 500, "{covered}");
 }
+
+/// Paper mode: every orientation, up to the last float below 2 pi, lies in a slice of the
+/// partition (`slice_of` in range, the orientation within its slice's interval up to
+/// rounding), for slice widths at and a few units in the last place around 2 pi / s.
+#[test]
+fn every_orientation_has_a_slice_in_paper_mode() {
+    use cagebench::slice::partition::Partition;
+    let below_tau = f64::from_bits(TAU.to_bits() - 1);
+    let (mut checked, mut at_top) = (0, 0);
+    for s in (1..400usize).chain([997, 4096, 65_521, 99_991]) {
+        for ulps in -3i64..=3 {
+            let base = TAU / s as f64;
+            let dphi = f64::from_bits((base.to_bits() as i64 + ulps) as u64);
+            let p = Partition::paper(dphi, 0.1);
+            let n = p.slices.len();
+            for theta in [
+                0.0,
+                -0.0,
+                1e-300,
+                below_tau,
+                TAU - 1e-12,
+                -1e-300,
+                0.5 * dphi,
+            ] {
+                let k = p.slice_of(theta);
+                assert!(
+                    k < n,
+                    "dphi {dphi:e} ({n} slices): theta {theta:e} in slice {k}"
+                );
+                let t = cagebench::geometry::wrap_angle(theta);
+                let sl = p.slices[k];
+                let slack = 1e-9 * (1.0 + sl.hi.abs());
+                assert!(
+                    t >= sl.lo - slack && t <= sl.hi + slack,
+                    "dphi {dphi:e}: theta {theta:e} (wrapped {t:e}) not in slice {k} {sl:?}"
+                );
+                checked += 1;
+                if k == n - 1 {
+                    at_top += 1;
+                }
+            }
+        }
+    }
+    assert!(checked > 10_000 && at_top > 3000, "{checked} {at_top}");
+}
