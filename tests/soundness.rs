@@ -22,8 +22,9 @@
 //!   that only touch counting as overlapping (closed regions); the cells labels on a scene
 //!   100 times larger, the McCarthy union depth against rays to the free space (also across
 //!   gaps thinner than a large tolerance), no free pose in a McCarthy covered tetrahedron at a
-//!   large tolerance, and a ring object caged around a pole whose free component hole removal
-//!   must keep.
+//!   large tolerance, the McCarthy cover test's documented margin near a vertex, the cells
+//!   labels at a large certificate margin, every orientation in a paper-mode slice, and a
+//!   ring object caged around a pole whose free component hole removal must keep.
 
 use cagebench::collision::BallModel;
 use cagebench::families::{build_family, load_scene, slot_escape_path};
