@@ -1545,41 +1545,48 @@ fn small_free_pockets_survive_hole_removal() {
     // 0.97, circumradius 1, so a free disc of radius about 0.03 about the circumcentre), turned
     // by seeded angles: boundary pruning keeps every disc and hole removal must keep every
     // pocket (its witness is free). The checker proves every removed triangle against the full
-    // collision discs, and a pose at a pocket's centre is free, never `collision`.
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(29);
-    let mut obstacles = Vec::new();
-    let mut centres = Vec::new();
-    for i in 0..5 {
-        for j in 0..4 {
-            let (cx, cy) = (10.0 * i as f64, 10.0 * j as f64);
-            let turn = rng.random_range(0.0..TAU);
-            // Arcs of 130, 130 and 100 degrees (angles 65, 65, 50), each moved a little.
-            let mut a = turn;
-            for arc in [130.0f64, 130.0, 100.0] {
-                obstacles.push(Disc::new(cx + a.cos(), cy + a.sin(), 0.5));
-                a += (arc + rng.random_range(-3.0..3.0)).to_radians();
+    // collision discs, and a pose at a pocket's centre is free, never `collision`. Also 100
+    // times larger, where sums and products of the radii differ (in_sigma's disc radius).
+    for scale in [1.0, 100.0] {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(29);
+        let mut obstacles = Vec::new();
+        let mut centres = Vec::new();
+        for i in 0..5 {
+            for j in 0..4 {
+                let (cx, cy) = (10.0 * i as f64, 10.0 * j as f64);
+                let turn = rng.random_range(0.0..TAU);
+                // Arcs of 130, 130 and 100 degrees (angles 65, 65, 50), each moved a little.
+                let mut a = turn;
+                for arc in [130.0f64, 130.0, 100.0] {
+                    obstacles.push(Disc::new(
+                        scale * (cx + a.cos()),
+                        scale * (cy + a.sin()),
+                        scale * 0.5,
+                    ));
+                    a += (arc + rng.random_range(-3.0..3.0)).to_radians();
+                }
+                centres.push(Pose::new(scale * cx, scale * cy, 0.0));
             }
-            centres.push(Pose::new(cx, cy, 0.0));
         }
-    }
-    let scene = disc_scene(
-        "pockets",
-        obstacles,
-        vec![Disc::new(0.0, 0.0, 0.47)],
-        &centres,
-    );
-    let sol = build_slice_solution(&scene, &params(&[("slices", "2")]), 1).unwrap();
-    let problems: Vec<String> = (0..sol.slice_count())
-        .flat_map(|k| check::check_holes(&sol, k))
-        .collect();
-    assert_no_problems("pockets", &problems);
-    for (n, c) in centres.iter().enumerate() {
-        for theta in [0.5, 4.0] {
-            let pose = Pose::new(c.x, c.y, theta);
-            assert!(
-                !matches!(sol.locate(&pose), Location::Collision),
-                "pocket {n}: the free pose {pose:?} answers collision"
-            );
+        let scene = disc_scene(
+            "pockets",
+            obstacles,
+            vec![Disc::new(0.0, 0.0, scale * 0.47)],
+            &centres,
+        );
+        let sol = build_slice_solution(&scene, &params(&[("slices", "2")]), 1).unwrap();
+        let problems: Vec<String> = (0..sol.slice_count())
+            .flat_map(|k| check::check_holes(&sol, k))
+            .collect();
+        assert_no_problems("pockets", &problems);
+        for (n, c) in centres.iter().enumerate() {
+            for theta in [0.5, 4.0] {
+                let pose = Pose::new(c.x, c.y, theta);
+                assert!(
+                    !matches!(sol.locate(&pose), Location::Collision),
+                    "scale {scale}, pocket {n}: the free pose {pose:?} answers collision"
+                );
+            }
         }
     }
 }
