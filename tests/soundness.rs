@@ -1783,6 +1783,33 @@ fn pockets_free_by_less_than_the_tolerance_or_right_angled_are_kept() {
         &probes,
     );
     assert_pockets_kept("rectangle pockets", &scene, &centres);
+    // Squares with integer corners turned by the Pythagorean (3, 4), side 5k for k near 1e8:
+    // exact right angles, their circumcentre on the diagonal, whose squared lengths (about
+    // 1e17) round by tens of units, so the slack must be relative.
+    let k = 100_000_001.0f64;
+    let mut obstacles = Vec::new();
+    let mut centres = Vec::new();
+    for i in 0..4 {
+        for j in 0..4 {
+            let (cx, cy) = (20.0 * k * i as f64, 20.0 * k * j as f64);
+            let mut corners = [(0.0, 0.0), (3.0, 4.0), (-1.0, 7.0), (-4.0, 3.0)];
+            corners.rotate_left(i);
+            for (dx, dy) in corners {
+                let (dx, dy) = if j % 2 == 0 { (dx, dy) } else { (dy, dx) };
+                obstacles.push(Disc::new(cx + k * dx, cy + k * dy, 2.0 * k));
+            }
+            let (mx, my) = if j % 2 == 0 { (-0.5, 3.5) } else { (3.5, -0.5) };
+            centres.push([cx + k * mx, cy + k * my]);
+        }
+    }
+    let probes: Vec<Pose> = centres.iter().map(|c| Pose::new(c[0], c[1], 0.0)).collect();
+    let scene = disc_scene(
+        "square-pockets",
+        obstacles,
+        vec![Disc::new(0.0, 0.0, 1.415 * k)],
+        &probes,
+    );
+    assert_pockets_kept("square pockets", &scene, &centres);
 }
 
 /// Every slice is joined to both neighbours, across the seam too, for every slice count (the
