@@ -2283,3 +2283,33 @@ fn every_orientation_has_a_slice_in_paper_mode() {
     }
     assert!(checked > 10_000 && at_top > 3000, "{checked} {at_top}");
 }
+
+/// The witness checker's segment rule keeps its margin: `bound < clr(a) + clr(b) - tol`. Far
+/// from the origin the tolerance is large (about 1e-2 at 1e12), and an obstacle smaller than
+/// it sits between two poses whose clearance balls nearly meet: the straight segment through
+/// it must not be certified, while a path around it is.
+#[test]
+fn witness_segments_keep_their_margin_far_from_the_origin() {
+    let off = 1e12;
+    let scene = disc_scene(
+        "tiny-obstacle",
+        vec![Disc::new(off, off, 0.001)],
+        vec![Disc::new(0.0, 0.0, 0.001)],
+        &[],
+    );
+    let tol = scene.tolerance();
+    assert!(tol > 5e-3 && tol < 2e-2, "{tol}");
+    let a = Pose::new(off - 0.025, off, 0.0);
+    let b = Pose::new(off + 0.025, off, 0.0);
+    let c = check_witness(&scene, Geometry::Ball, &a, &Target::Pose(b), &[a, b]);
+    assert!(!c.valid, "a segment through the obstacle was certified");
+    // Around it, far enough for the margin: valid.
+    let around = [
+        a,
+        Pose::new(off - 0.025, off + 0.2, 0.0),
+        Pose::new(off + 0.025, off + 0.2, 0.0),
+        b,
+    ];
+    let c = check_witness(&scene, Geometry::Ball, &a, &Target::Pose(b), &around);
+    assert!(c.valid, "the path around fails: {:?}", c.failure);
+}
