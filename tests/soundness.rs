@@ -1986,6 +1986,35 @@ fn triangles_that_only_touch_overlap() {
 /// discs, at crossings of circles whose centres are up to twice the radius apart), rows thick
 /// enough that the distance exceeds the search window, and random blobs with free pockets;
 /// every other case ten times larger.
+/// The distance from `c` to the complement of the union of the open discs `(x, y, r)`, up to
+/// the angular sampling: the first exit from the union along 2880 rays, the least of them.
+fn ray_exit(c: [f64; 2], discs: &[(f64, f64, f64)]) -> f64 {
+    let mut nearest = f64::INFINITY;
+    for k in 0..2880 {
+        let a = TAU * k as f64 / 2880.0;
+        let u = [a.cos(), a.sin()];
+        // Intervals (t1, t2) of the ray c + t u inside each disc, by their starts.
+        let mut iv: Vec<(f64, f64)> = discs
+            .iter()
+            .filter_map(|&(x, y, r)| {
+                let w = [c[0] - x, c[1] - y];
+                let b = w[0] * u[0] + w[1] * u[1];
+                let disc = b * b - (w[0] * w[0] + w[1] * w[1] - r * r);
+                (disc > 0.0).then(|| (-b - disc.sqrt(), -b + disc.sqrt()))
+            })
+            .collect();
+        iv.sort_by(|p, q| p.0.total_cmp(&q.0));
+        let mut t = 0.0f64;
+        for &(t1, t2) in &iv {
+            if t1 < t && t < t2 {
+                t = t2;
+            }
+        }
+        nearest = nearest.min(t);
+    }
+    nearest
+}
+
 #[test]
 fn mccarthy_union_depth_never_exceeds_the_distance_to_the_free_space() {
     use cagebench::baselines::mccarthy::depth::{Depth, Penetration};
@@ -2044,29 +2073,7 @@ fn mccarthy_union_depth_never_exceeds_the_distance_to_the_free_space() {
             let Some(pd) = pen.at(&Pose::new(c[0], c[1], rng.random_range(0.0..TAU))) else {
                 continue;
             };
-            let mut nearest = f64::INFINITY;
-            for k in 0..2880 {
-                let a = TAU * k as f64 / 2880.0;
-                let u = [a.cos(), a.sin()];
-                // Intervals (t1, t2) of the ray c + t u inside each disc, by their starts.
-                let mut iv: Vec<(f64, f64)> = grown
-                    .iter()
-                    .filter_map(|&(x, y, r)| {
-                        let w = [c[0] - x, c[1] - y];
-                        let b = w[0] * u[0] + w[1] * u[1];
-                        let disc = b * b - (w[0] * w[0] + w[1] * w[1] - r * r);
-                        (disc > 0.0).then(|| (-b - disc.sqrt(), -b + disc.sqrt()))
-                    })
-                    .collect();
-                iv.sort_by(|p, q| p.0.total_cmp(&q.0));
-                let mut t = 0.0f64;
-                for &(t1, t2) in &iv {
-                    if t1 < t && t < t2 {
-                        t = t2;
-                    }
-                }
-                nearest = nearest.min(t);
-            }
+            let nearest = ray_exit(c, &grown);
             assert!(
                 pd <= nearest * (1.0 + 1e-9) + 1e-9 * scale,
                 "case {case} (spacing {spacing}, {rows} rows, scale {scale}): centre {c:?} has \
@@ -2137,6 +2144,7 @@ fn mccarthy_union_depth_keeps_gaps_thinner_than_the_tolerance() {
         }
         let object = [Disc::new(0.0, 0.0, r_obj)];
         let pen = Penetration::new(&obstacles, &object, Depth::Union, tol);
+        let grown: Vec<(f64, f64, f64)> = obstacles.iter().map(|d| (d.x, d.y, rho)).collect();
         for _ in 0..300 {
             // A centre inside one of the middle discs, biased to the side of a gap.
             let o = obstacles[rng.random_range(5..12usize)];
@@ -2146,32 +2154,7 @@ fn mccarthy_union_depth_keeps_gaps_thinner_than_the_tolerance() {
             let Some(pd) = pen.at(&Pose::new(c[0], c[1], 0.0)) else {
                 continue;
             };
-            let mut nearest = f64::INFINITY;
-            for k in 0..2880 {
-                let a = TAU * k as f64 / 2880.0;
-                let u = [a.cos(), a.sin()];
-                let mut t = 0.0f64;
-                // Leave every grown disc the ray is in at t, until none holds it.
-                loop {
-                    let mut moved = false;
-                    for d in &obstacles {
-                        let w = [c[0] + t * u[0] - d.x, c[1] + t * u[1] - d.y];
-                        let b = w[0] * u[0] + w[1] * u[1];
-                        let disc = b * b - (w[0] * w[0] + w[1] * w[1] - rho * rho);
-                        if disc > 0.0 && -b + disc.sqrt() > 1e-12 * scale {
-                            let inside = w[0] * w[0] + w[1] * w[1] < rho * rho;
-                            if inside {
-                                t += -b + disc.sqrt();
-                                moved = true;
-                            }
-                        }
-                    }
-                    if !moved {
-                        break;
-                    }
-                }
-                nearest = nearest.min(t);
-            }
+            let nearest = ray_exit(c, &grown);
             assert!(
                 pd <= nearest * (1.0 + 1e-9) + 1e-9 * scale,
                 "scale {scale}: centre {c:?} has radius {pd}, but a ray leaves the union after \
