@@ -155,9 +155,12 @@ fn refining_never_widens_the_interval() {
             assert!(b.1 >= a.1 && b.2 <= a.2, "{a:?} -> {b:?}");
         }
     }
-    // And it does tighten: the finest level's ratio is well below the coarsest's.
+    // And it does tighten: the finest level's relative gap is well below the coarsest's.
     for (a, b) in levels[0].iter().zip(&levels[4]) {
-        assert!(b.2 / b.1 < 0.8 * (a.2 / a.1), "{a:?} -> {b:?}");
+        assert!(
+            (b.2 - b.1) / b.1 < 0.5 * (a.2 - a.1) / a.1,
+            "{a:?} -> {b:?}"
+        );
     }
 }
 

@@ -144,10 +144,20 @@ impl BallModel {
         t: &[[f64; 2]; 3],
         dist: f64,
     ) -> impl Iterator<Item = &'a Disc> {
+        self.obstacle_indices_near_triangle(t, dist)
+            .map(|k| &self.obstacles[k])
+    }
+
+    /// [`Self::obstacles_near_triangle`], as indices into [`Self::obstacles`].
+    pub fn obstacle_indices_near_triangle(
+        &self,
+        t: &[[f64; 2]; 3],
+        dist: f64,
+    ) -> impl Iterator<Item = usize> + '_ {
         let reach = dist.max(0.0) * (1.0 + 1e-9) + 1e-300;
         self.tree
             .locate_with_selection_function(NearTriangle::new(*t, reach))
-            .map(|e| &self.obstacles[e.data])
+            .map(|e| e.data)
     }
 
     /// The largest obstacle disc radius (0 without obstacles).

@@ -34,6 +34,9 @@ pub struct SliceSolution {
     /// The ball model without the obstacles certainly buried for the volume bounds
     /// ([`super::buried`]), built on first use.
     pub(crate) volume_ball: OnceLock<BallModel>,
+    /// The boundary arcs of each object disc's union of collision discs
+    /// ([`super::sweep::BoundaryArcs`]), built on first use.
+    pub(crate) volume_arcs: OnceLock<super::sweep::BoundaryArcs>,
     pub(crate) pruner: super::Pruner,
 }
 
@@ -196,24 +199,19 @@ impl SliceSolution {
     }
 
     /// The ball model the volume bounds use: the obstacles minus those certainly buried once
-    /// all grow by the smallest growth of a collision disc in the volume bounds, `r_i` minus
-    /// the rotation margin of the widest slice and `tol` (the upper side's; the lower side's is
-    /// larger), when that growth is not negative. Neither bound changes the union it measures.
+    /// all grow by the smallest growth of a collision disc whose union the volume bounds
+    /// measure, `r_i - tol` (the upper side's area at `psi` and the boundary arcs; the lower
+    /// side's is larger), when that growth is not negative. Neither bound changes the union it
+    /// measures; the swept band's exposure test shrinks other discs further, where leaving
+    /// buried ones out only counts more boundary.
     pub fn volume_ball(&self) -> &BallModel {
         self.volume_ball.get_or_init(|| {
-            let h = 0.5
-                * self
-                    .partition
-                    .slices
-                    .iter()
-                    .map(|s| s.width())
-                    .fold(0.0, f64::max);
             let g0 = self
                 .object
                 .iter()
-                .map(|d| d.r - h * d.x.hypot(d.y) - self.tol)
+                .map(|d| d.r - self.tol)
                 .fold(f64::INFINITY, f64::min);
-            // A negative growth (an object disc thinner than its rotation margin) would make
+            // A negative growth (an object disc thinner than tol) would make
             // some collision discs smaller than their obstacles: no reduction then.
             let kept = super::buried::volume_obstacles(&self.obstacles, g0);
             BallModel::from_discs(kept, self.object.clone())
@@ -249,8 +247,13 @@ impl Solution for SliceSolution {
         if id == self.infinity || id >= self.n_components {
             return None;
         }
+        let ball = self.volume_ball();
+        let arcs = self
+            .volume_arcs
+            .get_or_init(|| super::sweep::BoundaryArcs::new(ball, &self.object, self.tol));
         let geo = VolumeGeometry {
-            ball: self.volume_ball(),
+            ball,
+            arcs,
             object: &self.object,
             tol: self.tol,
             refine: self.volume_refine,

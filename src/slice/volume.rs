@@ -10,22 +10,30 @@
 //!
 //! **Buried obstacles.** The collision discs come from the obstacles that
 //! [`super::buried::volume_obstacles`] keeps: an obstacle disc certainly buried in the others
-//! once all grow by the smallest growth the upper side uses is left out. Its collision discs
-//! then lie in the union of the kept ones for every object disc, orientation and larger growth
-//! (the lower side's), so the union both bounds measure is the same. Equal obstacle radii only.
+//! once all grow by the smallest growth the bounds measure a union at (`r_i - tol`) is left
+//! out. Its collision discs then lie in the union of the kept ones for every object disc,
+//! orientation and larger growth, so the union both bounds measure is the same, and so are
+//! its boundary arcs. The swept band's exposure test ([`super::sweep`]) shrinks the discs of
+//! other object discs further; there a left-out disc only makes less of a circle covered,
+//! which counts more band. Equal obstacle radii only.
 //!
 //! **Sub-intervals.** The integral over `U_k` is cut into sub-intervals `V` independent of the
 //! connectivity slices: `U_k` halved `a` times gives `2^a` intervals of half-width `h_V`
-//! centred at `psi`. For `theta` in `V`, `Rot(theta) Y_i` lies within the chord
-//! `2 sin(h_V / 2) |Y_i|` of `Rot(psi) Y_i`; we use the arc `h_V |Y_i|` (no smaller), because
-//! arcs add up where chords do not: a half of `V` has its grown discs inside `V`'s grown discs
-//! and its shrunk discs around `V`'s shrunk discs, so halving `V` can only tighten both bounds
-//! (with chords, `2 chord(h/2) > chord(h)` breaks this). Per `V`:
+//! centred at `psi`. Per `V`, with `A(psi) = area(T_k minus C(psi))`:
 //!
-//! - lower: `|V| area(T_k minus union of B(X_j - Rot(psi) Y_i, r_i + R_j + h_V |Y_i|))`: the
-//!   object at `psi` grown by its displacement over `V` is free, so every `theta` in `V` is;
-//! - upper: `|V| area(T_k minus union of B(X_j - Rot(psi) Y_i, r_i + R_j - h_V |Y_i|))`: inside
-//!   such a shrunk disc the configuration is in collision at every `theta` of `V`.
+//! - lower: `|V| A(psi) - loss(V)`, where `loss(V)` bounds the integral over `V` of the area
+//!   free at `psi` and in collision at `theta`;
+//! - upper: `|V| A(psi) + gain(V)`, where `gain(V)` bounds the integral of the area in
+//!   collision at `psi` and free at `theta`; at most `|V| area(T_k)`.
+//!
+//! Both bands come from the swept boundaries of [`super::sweep`]: the collision discs of one
+//! object disc translate together, so only the exposed boundary of each object disc's union
+//! sweeps, by `(1 - cos t) u - sin t u'`. To first order the band is `h^2 / 2` times the
+//! boundary's `|n . u'|` integral per sub-interval, where growing every disc by its motion
+//! `h |Y_i|` (the bound of METHOD.md section 3's example, used before issue 16's second pass)
+//! cost `2 h^2 |Y_i|` per unit of boundary: about six times less. A half of `V` has half the
+//! band per unit of boundary at a quarter of `h^2`, and the nested combination below keeps
+//! every level inside its parent.
 //!
 //! **Areas of a triangle minus a union of discs.** Each triangle is cut by longest-edge-free
 //! 4-way midpoint subdivision until a cell is free of every disc, inside one disc, or touched by
@@ -64,8 +72,11 @@
 
 use super::cells::FreeTriangle;
 use super::partition::SliceInterval;
+use super::sweep::{band, BandScratch, BoundaryArcs, Group, SweptCircle};
 use crate::collision::BallModel;
 use crate::geometry::{point_triangle_distance2, Disc};
+use rstar::primitives::{GeomWithData, Rectangle};
+use rstar::{RTree, AABB};
 
 /// Largest accepted `volume_refine`.
 pub const MAX_VOLUME_REFINE: u32 = 10;
@@ -101,7 +112,10 @@ struct Pair {
     x: [f64; 2],
     y: [f64; 2],
     r: f64,
-    lever: f64,
+    /// Index of the object disc.
+    obj: u32,
+    /// Index of the obstacle disc in the ball model.
+    ob: u32,
 }
 
 /// An object disc's offset `Rot(mid) Y` at a slice's middle orientation and its lever `|Y|`.
@@ -540,6 +554,8 @@ fn cell_minus_discs(
 pub struct VolumeGeometry<'a> {
     /// The obstacles without those certainly buried ([`super::buried`]).
     pub ball: &'a BallModel,
+    /// The boundary arcs of `ball` per object disc.
+    pub arcs: &'a BoundaryArcs,
     pub object: &'a [Disc],
     pub tol: f64,
     /// `volume_refine`: depth of the sub-interval tree.
@@ -554,7 +570,7 @@ impl VolumeGeometry<'_> {
         let w = sl.width();
         let r_max = self.ball.max_obstacle_radius();
         let mut out = Vec::new();
-        for (d, arm) in self.object.iter().zip(arms) {
+        for (obj, (d, arm)) in self.object.iter().zip(arms).enumerate() {
             // A sub-interval of half-width h centred at psi has |psi - mid| + h <= w / 2 (times
             // 1 + 4 eps, h's rounding up): its collision centre X - Rot(psi) Y lies within
             // |psi - mid| lever of X - Rot(mid) Y, its grown radius is r + h lever + tol, and a
@@ -562,12 +578,15 @@ impl VolumeGeometry<'_> {
             // a cell has X within this reach of the triangle shifted by Rot(mid) Y.
             let moved = t.map(|v| [v[0] + arm.rot[0], v[1] + arm.rot[1]]);
             let reach = d.r + r_max + 0.5 * w * arm.lever * (1.0 + 1e-9) + 4.0 * self.tol;
-            for o in self.ball.obstacles_near_triangle(&moved, reach) {
+            let obstacles = self.ball.obstacles();
+            for k in self.ball.obstacle_indices_near_triangle(&moved, reach) {
+                let o = obstacles[k];
                 out.push(Pair {
                     x: [o.x, o.y],
                     y: [d.x, d.y],
                     r: d.r + o.r,
-                    lever: arm.lever,
+                    obj: obj as u32,
+                    ob: k as u32,
                 });
             }
         }
@@ -596,46 +615,52 @@ impl VolumeGeometry<'_> {
         let tris: Vec<[[f64; 2]; 3]> = tris.map(|t| t.p).collect();
         let arms = self.arms(sl);
         let pairs: Vec<Vec<Pair>> = tris.iter().map(|t| self.pairs_near(t, sl, &arms)).collect();
-        self.node(sl, &tris, &pairs, 0, 0)
+        // Every pair near some triangle, once: the collision discs whose boundaries may sweep.
+        let mut all: Vec<Pair> = pairs.iter().flatten().copied().collect();
+        let key = |p: &Pair| (p.obj, p.ob);
+        all.sort_unstable_by_key(key);
+        all.dedup_by_key(|p| key(p));
+        let ctx = SliceCtx {
+            sl,
+            tris: &tris,
+            pairs: &pairs,
+            all: &all,
+            index: TriangleIndex::new(&tris),
+        };
+        self.node(&ctx, 0, 0)
     }
 
     /// Node `j` of depth `a` of the sub-interval tree of `sl`, combined with its subtree.
-    fn node(
-        &self,
-        sl: &SliceInterval,
-        tris: &[[[f64; 2]; 3]],
-        pairs: &[Vec<Pair>],
-        a: u32,
-        j: u64,
-    ) -> SliceVolume {
-        let own = self.own(sl, tris, pairs, a, j);
+    fn node(&self, ctx: &SliceCtx, a: u32, j: u64) -> SliceVolume {
+        let own = self.own(ctx, a, j);
         if a >= self.refine {
             return own;
         }
-        let l = self.node(sl, tris, pairs, a + 1, 2 * j);
-        let r = self.node(sl, tris, pairs, a + 1, 2 * j + 1);
+        let l = self.node(ctx, a + 1, 2 * j);
+        let r = self.node(ctx, a + 1, 2 * j + 1);
         SliceVolume {
             lower: own.lower.max(l.lower + r.lower),
             upper: own.upper.min(r.upper + l.upper),
         }
     }
 
-    /// The bounds of sub-interval `j` of depth `a` alone.
-    fn own(
-        &self,
-        sl: &SliceInterval,
-        tris: &[[[f64; 2]; 3]],
-        pairs: &[Vec<Pair>],
-        a: u32,
-        j: u64,
-    ) -> SliceVolume {
+    /// The bounds of sub-interval `j` of depth `a` alone: `|V|` times the area at its centre
+    /// `psi`, minus (lower) or plus (upper) the swept band ([`super::sweep`]).
+    fn own(&self, ctx: &SliceCtx, a: u32, j: u64) -> SliceVolume {
+        let sl = ctx.sl;
         let n = (1u64 << a) as f64;
         // Division by a power of two is exact; psi's rounding (a few units in the last place
         // of the angle) moves a disc centre by far less than tol.
         let width = sl.width() / n;
         let psi = sl.lo + (j as f64 + 0.5) * width;
-        let h = 0.5 * width * (1.0 + 4.0 * EPS);
+        // The orientations `locate` assigns to the slice differ from `[lo, hi]` by the rounding
+        // of its ends: a few units in the last place of 2 pi, shared among the sub-intervals.
+        let slack = 8.0 * EPS * (sl.lo.abs() + sl.hi.abs() + 1.0) / n;
+        let h = (0.5 * width + slack) * (1.0 + 4.0 * EPS);
         let (s, co) = psi.sin_cos();
+        let centre = |x: [f64; 2], y: [f64; 2]| {
+            [x[0] - (co * y[0] - s * y[1]), x[1] - (s * y[0] + co * y[1])]
+        };
         let depth = BASE_CELL_DEPTH + CELL_DEPTH_STEP * a;
         let mut low = Acc::default();
         let mut up = Acc::default();
@@ -645,20 +670,18 @@ impl VolumeGeometry<'_> {
         // pool[0] serves the root cell (depth `depth`), pool[depth] the deepest.
         let mut pool: Vec<Vec<u32>> = vec![Vec::new(); depth as usize + 1];
         let mut scratch = Scratch::default();
-        for (t, ps) in tris.iter().zip(pairs) {
+        let mut area = 0.0;
+        for (t, ps) in ctx.tris.iter().zip(ctx.pairs) {
+            area += tri_area(t) + 4.0 * EPS * magnitude(t) * perimeter(t);
             grown.clear();
             shrunk.clear();
             for p in ps {
-                let q = [
-                    p.x[0] - (co * p.y[0] - s * p.y[1]),
-                    p.x[1] - (s * p.y[0] + co * p.y[1]),
-                ];
-                let shift = h * p.lever;
+                let q = centre(p.x, p.y);
                 grown.push(Circle {
                     q,
-                    rho: p.r + shift + self.tol,
+                    rho: p.r + self.tol,
                 });
-                let rs = p.r - shift - self.tol;
+                let rs = p.r - self.tol;
                 if rs > 0.0 {
                     shrunk.push(Circle { q, rho: rs });
                 }
@@ -693,14 +716,92 @@ impl VolumeGeometry<'_> {
         }
         let lower = ((low.lower - low.err) * (1.0 - 2.0 * low.terms as f64 * EPS)).max(0.0);
         let upper = (up.upper + up.err) * (1.0 + 2.0 * up.terms as f64 * EPS);
-        // The orientations `locate` assigns to the slice differ from `[lo, hi]` by the rounding
-        // of its ends: a few units in the last place of 2 pi, shared among the sub-intervals.
-        let slack = 8.0 * EPS * (sl.lo.abs() + sl.hi.abs() + 1.0) / n;
+        let circles: Vec<SweptCircle> = ctx
+            .all
+            .iter()
+            .map(|p| SweptCircle {
+                q: centre(p.x, p.y),
+                rho: p.r,
+                group: p.obj,
+                arcs: self.arcs.arcs(p.obj as usize, p.ob as usize),
+            })
+            .collect();
+        let groups: Vec<Group> = self
+            .object
+            .iter()
+            .map(|d| Group {
+                rot: [co * d.x - s * d.y, s * d.x + co * d.y],
+                lever: d.x.hypot(d.y),
+            })
+            .collect();
+        let b = band(
+            &circles,
+            &groups,
+            h,
+            self.tol,
+            &ctx.index,
+            &mut BandScratch::default(),
+        );
+        let total = ctx.tris.len() as f64;
+        let lo = lower * (width - slack).max(0.0) * (1.0 - 2.0 * EPS) - b.loss;
+        let hi = upper * (width + slack) * (1.0 + 2.0 * EPS) + b.gain;
+        // No more than the triangles' whole area over the whole sub-interval.
+        let trivial = area * (1.0 + 2.0 * total * EPS) * (width + slack) * (1.0 + 2.0 * EPS);
         SliceVolume {
-            lower: lower * (width - slack).max(0.0) * (1.0 - 2.0 * EPS),
-            upper: upper * (width + slack) * (1.0 + 2.0 * EPS),
+            lower: (lo * (1.0 - 4.0 * EPS)).max(0.0),
+            upper: (hi * (1.0 + 4.0 * EPS)).min(trivial),
         }
     }
+}
+
+/// What every node of one slice's sub-interval tree shares.
+struct SliceCtx<'s> {
+    sl: &'s SliceInterval,
+    tris: &'s [[[f64; 2]; 3]],
+    /// Per triangle, the pairs that may touch it.
+    pairs: &'s [Vec<Pair>],
+    /// The union of `pairs`, each pair once.
+    all: &'s [Pair],
+    index: TriangleIndex,
+}
+
+type TriangleBox = GeomWithData<Rectangle<[f64; 2]>, [[f64; 2]; 3]>;
+
+/// An R-tree of the component's triangles in one slice, by bounding box.
+pub(super) struct TriangleIndex {
+    tree: RTree<TriangleBox>,
+}
+
+impl TriangleIndex {
+    fn new(tris: &[[[f64; 2]; 3]]) -> Self {
+        let items = tris
+            .iter()
+            .map(|t| {
+                let lo = [
+                    t[0][0].min(t[1][0]).min(t[2][0]),
+                    t[0][1].min(t[1][1]).min(t[2][1]),
+                ];
+                let hi = [
+                    t[0][0].max(t[1][0]).max(t[2][0]),
+                    t[0][1].max(t[1][1]).max(t[2][1]),
+                ];
+                GeomWithData::new(Rectangle::from_corners(lo, hi), *t)
+            })
+            .collect();
+        Self {
+            tree: RTree::bulk_load(items),
+        }
+    }
+}
+
+/// Whether some triangle of `index` comes within `dist` of `p` (or a hair farther).
+pub(super) fn point_near_triangles(index: &TriangleIndex, p: [f64; 2], dist: f64) -> bool {
+    let d = dist * (1.0 + 1e-9);
+    let env = AABB::from_corners([p[0] - d, p[1] - d], [p[0] + d, p[1] + d]);
+    index
+        .tree
+        .locate_in_envelope_intersecting(&env)
+        .any(|g| point_triangle_distance2(&g.data, p) <= d * d)
 }
 
 #[cfg(test)]
@@ -922,8 +1023,10 @@ mod tests {
             ];
             let ball = BallModel::from_discs(obstacles.clone(), object.clone());
             let tol = if off > 0.0 { 1e-7 } else { 1e-9 };
+            let arcs = BoundaryArcs::new(&ball, &object, tol);
             let geo = VolumeGeometry {
                 ball: &ball,
+                arcs: &arcs,
                 object: &object,
                 tol,
                 refine: 0,
@@ -990,5 +1093,132 @@ mod tests {
         }
         assert!(lever_only > 50, "{lever_only}");
         assert!(most_of_lever > 0.9, "{most_of_lever}");
+    }
+
+    /// The swept-band bounds of a slice against fine references that isolate the band. With
+    /// `F(t)` the free set at `t` and `psi` the slice's centre, the lower bound must not exceed
+    /// `integral of area(T ∩ F(psi) ∩ F(theta))` (what it claims: the area free at `psi` minus
+    /// what is swept into collision) and the upper bound must reach
+    /// `integral of area(T ∩ (F(psi) ∪ F(theta)))`. Both references cut the slice into 512
+    /// sub-intervals bounded by grown and shrunk discs at cell depth 7; they are first-order
+    /// tight (the band is at most 1.6 times the swept area they measure), so a band cut to 60 % fails. Random fields of
+    /// equal discs, an object of three discs with long levers, slices up to 1.2 rad wide, at
+    /// the origin and at 1e6.
+    #[test]
+    fn swept_bounds_contain_a_fine_reference() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(21);
+        let mut sharpest = f64::INFINITY;
+        for case in 0..6 {
+            let off = if case % 2 == 1 { 1e6 } else { 0.0 };
+            let obstacles: Vec<Disc> = (0..14)
+                .map(|_| {
+                    Disc::new(
+                        off + rng.random_range(-4.0..4.0),
+                        off + rng.random_range(-4.0..4.0),
+                        0.5,
+                    )
+                })
+                .collect();
+            let object = vec![
+                Disc::new(0.0, 0.0, 0.3),
+                Disc::new(1.5, 0.5, 0.2),
+                Disc::new(-1.0, -1.2, 0.25),
+            ];
+            let ball = BallModel::from_discs(obstacles, object.clone());
+            let tol = if off > 0.0 { 1e-8 } else { 1e-11 };
+            let arcs = BoundaryArcs::new(&ball, &object, tol);
+            let geo = VolumeGeometry {
+                ball: &ball,
+                arcs: &arcs,
+                object: &object,
+                tol,
+                refine: 0,
+            };
+            let (a, b) = (off - 4.5, off + 4.5);
+            let tris = [[[a, a], [b, a], [b, b]], [[a, a], [b, b], [a, b]]];
+            let free: Vec<FreeTriangle> = tris
+                .iter()
+                .map(|&p| FreeTriangle {
+                    p,
+                    rad: [0.0; 3],
+                    comp: 0,
+                })
+                .collect();
+            let lo = rng.random_range(0.0..5.0);
+            let w = [0.15, 0.6, 1.2][case % 3];
+            let sl = SliceInterval {
+                phi: lo + 0.5 * w,
+                lo,
+                hi: lo + w,
+            };
+            let got = geo.slice_volume(&sl, free.iter());
+            let pairs: Vec<(Disc, Disc)> = ball
+                .obstacles()
+                .iter()
+                .flat_map(|o| object.iter().map(move |d| (*o, *d)))
+                .collect();
+            // The collision discs at `t`, grown by `g` times their motion over `hw`.
+            let discs = |t: f64, g: f64, hw: f64| -> Vec<Circle> {
+                let (s, co) = t.sin_cos();
+                pairs
+                    .iter()
+                    .map(|(o, d)| Circle {
+                        q: [o.x - (co * d.x - s * d.y), o.y - (s * d.x + co * d.y)],
+                        rho: o.r + d.r + g * hw * d.x.hypot(d.y),
+                    })
+                    .collect()
+            };
+            let free_area = |d: &[Circle], side: Side| {
+                let idx: Vec<u32> = (0..d.len() as u32).collect();
+                let mut acc = Acc::default();
+                let mut pool = vec![Vec::new(); 8];
+                let mut scratch = Scratch::default();
+                for t in &tris {
+                    cell_minus_discs(t, d, &idx, 7, tol, side, &mut pool, &mut scratch, &mut acc);
+                }
+                match side {
+                    Side::Lower => acc.lower - acc.err,
+                    Side::Upper => acc.upper + acc.err,
+                }
+            };
+            let psi = sl.lo + 0.5 * sl.width();
+            let at_psi = discs(psi, 0.0, 0.0);
+            let free_psi = free_area(&at_psi, Side::Lower);
+            let n = 512;
+            let hw = 0.5 * w / n as f64;
+            let (mut both, mut either) = (0.0, 0.0);
+            for j in 0..n {
+                let t = lo + (2 * j + 1) as f64 * hw;
+                // Free at both: the union of the discs at psi and the shrunk ones at theta.
+                let mut u = at_psi.clone();
+                u.extend(discs(t, -1.0, hw));
+                let both_hi = free_area(&u, Side::Upper);
+                let theta_lo = free_area(&discs(t, 1.0, hw), Side::Lower);
+                both += 2.0 * hw * both_hi;
+                either += 2.0 * hw * (free_psi + theta_lo - both_hi);
+            }
+            let flat = w * free_psi;
+            eprintln!(
+                "case {case}: swept [{}, {}], free at both {both}, at either {either}, flat {flat}",
+                got.lower, got.upper
+            );
+            assert!(
+                got.lower <= both,
+                "case {case}: lower {} above {both}",
+                got.lower
+            );
+            assert!(
+                got.upper >= either,
+                "case {case}: upper {} below {either}",
+                got.upper
+            );
+            // How much of the band the true swept area takes up (1: all of it).
+            let used =
+                ((flat - both) / (flat - got.lower)).min((either - flat) / (got.upper - flat));
+            sharpest = sharpest.min(1.0 / used);
+        }
+        eprintln!("band / swept area, smallest: {sharpest}");
+        assert!(sharpest < 1.6, "{sharpest}");
     }
 }
