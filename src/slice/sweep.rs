@@ -300,6 +300,8 @@ pub(super) fn band(
         // `q` swept from `p` lies within `|d| <= h |Y|` of it.
         let reach = h * ga.lever + 2.0 * tol;
         near.clear();
+        // The near pieces' bounding box: a disc that misses it covers none of them.
+        let mut bb = [[f64::MAX; 2], [f64::MIN; 2]];
         for arc in ca.arcs {
             let pieces = ((arc[1] - arc[0]) / PIECE).ceil().max(1.0) as usize;
             let step = (arc[1] - arc[0]) / pieces as f64;
@@ -311,6 +313,10 @@ pub(super) fn band(
                 // Every point of the piece is within its arc's half-length of `p`.
                 let e = 0.5 * ca.rho * (hi - lo) * (1.0 + 1e-9);
                 if point_near_triangles(tris, p, e + reach) {
+                    for k in 0..2 {
+                        bb[0][k] = bb[0][k].min(p[k] - e);
+                        bb[1][k] = bb[1][k].max(p[k] + e);
+                    }
                     match near.last_mut() {
                         Some(last) if last[1] == lo => last[1] = hi,
                         _ => near.push([lo, hi]),
@@ -335,8 +341,13 @@ pub(super) fn band(
                     if b as usize == a || cb.group == ca.group {
                         continue;
                     }
-                    let lb = groups[cb.group as usize].lever;
                     let rl = cb.rho - h * ga.lever - tol;
+                    let gx = (bb[0][0] - cb.q[0]).max(cb.q[0] - bb[1][0]).max(0.0);
+                    let gy = (bb[0][1] - cb.q[1]).max(cb.q[1] - bb[1][1]).max(0.0);
+                    if gx * gx + gy * gy >= rl * rl {
+                        continue;
+                    }
+                    let lb = groups[cb.group as usize].lever;
                     let ru = cb.rho - h * (ga.lever + lb) - tol;
                     covered_by_two(
                         ca.q,
