@@ -1095,15 +1095,106 @@ mod tests {
         assert!(most_of_lever > 0.9, "{most_of_lever}");
     }
 
-    /// The swept-band bounds of a slice against fine references that isolate the band. With
-    /// `F(t)` the free set at `t` and `psi` the slice's centre, the lower bound must not exceed
-    /// `integral of area(T ∩ F(psi) ∩ F(theta))` (what it claims: the area free at `psi` minus
-    /// what is swept into collision) and the upper bound must reach
-    /// `integral of area(T ∩ (F(psi) ∪ F(theta)))`. Both references cut the slice into 512
-    /// sub-intervals bounded by grown and shrunk discs at cell depth 7; they are first-order
-    /// tight (the band is at most 1.6 times the swept area they measure), so a band cut to 60 % fails. Random fields of
-    /// equal discs, an object of three discs with long levers, slices up to 1.2 rad wide, at
-    /// the origin and at 1e6.
+    /// One slice of an object among obstacles, the region two triangles over the square
+    /// `[off - 4.5, off + 4.5]^2`: the swept bounds at `volume_refine = 0`, and fine
+    /// references that isolate the band. With `F(t)` the free set at `t` and `psi` the slice's
+    /// centre, the lower bound must not exceed `integral of area(T ∩ F(psi) ∩ F(theta))` (what
+    /// it claims: the area free at `psi` minus what is swept into collision) and the upper
+    /// bound must reach `integral of area(T ∩ (F(psi) ∪ F(theta)))`. Both references cut the
+    /// slice into 512 sub-intervals bounded by grown and shrunk discs at cell depth 7.
+    /// Returns how many times the true swept area the band is, the closer side's.
+    fn swept_against_reference(
+        obstacles: Vec<Disc>,
+        object: &[Disc],
+        off: f64,
+        lo: f64,
+        w: f64,
+    ) -> f64 {
+        let ball = BallModel::from_discs(obstacles, object.to_vec());
+        let tol = if off > 0.0 { 1e-8 } else { 1e-11 };
+        let arcs = BoundaryArcs::new(&ball, object, tol);
+        let geo = VolumeGeometry {
+            ball: &ball,
+            arcs: &arcs,
+            object,
+            tol,
+            refine: 0,
+        };
+        let (a, b) = (off - 4.5, off + 4.5);
+        let tris = [[[a, a], [b, a], [b, b]], [[a, a], [b, b], [a, b]]];
+        let free: Vec<FreeTriangle> = tris
+            .iter()
+            .map(|&p| FreeTriangle {
+                p,
+                rad: [0.0; 3],
+                comp: 0,
+            })
+            .collect();
+        let sl = SliceInterval {
+            phi: lo + 0.5 * w,
+            lo,
+            hi: lo + w,
+        };
+        let got = geo.slice_volume(&sl, free.iter());
+        let pairs: Vec<(Disc, Disc)> = ball
+            .obstacles()
+            .iter()
+            .flat_map(|o| object.iter().map(move |d| (*o, *d)))
+            .collect();
+        // The collision discs at `t`, grown by `g` times their motion over `hw`.
+        let discs = |t: f64, g: f64, hw: f64| -> Vec<Circle> {
+            let (s, co) = t.sin_cos();
+            pairs
+                .iter()
+                .map(|(o, d)| Circle {
+                    q: [o.x - (co * d.x - s * d.y), o.y - (s * d.x + co * d.y)],
+                    rho: o.r + d.r + g * hw * d.x.hypot(d.y),
+                })
+                .collect()
+        };
+        let free_area = |d: &[Circle], side: Side| {
+            let idx: Vec<u32> = (0..d.len() as u32).collect();
+            let mut acc = Acc::default();
+            let mut pool = vec![Vec::new(); 8];
+            let mut scratch = Scratch::default();
+            for t in &tris {
+                cell_minus_discs(t, d, &idx, 7, tol, side, &mut pool, &mut scratch, &mut acc);
+            }
+            match side {
+                Side::Lower => acc.lower - acc.err,
+                Side::Upper => acc.upper + acc.err,
+            }
+        };
+        let psi = sl.lo + 0.5 * sl.width();
+        let at_psi = discs(psi, 0.0, 0.0);
+        let free_psi = free_area(&at_psi, Side::Lower);
+        let n = 512;
+        let hw = 0.5 * w / n as f64;
+        let (mut both, mut either) = (0.0, 0.0);
+        for j in 0..n {
+            let t = lo + (2 * j + 1) as f64 * hw;
+            // Free at both: the union of the discs at psi and the shrunk ones at theta.
+            let mut u = at_psi.clone();
+            u.extend(discs(t, -1.0, hw));
+            let both_hi = free_area(&u, Side::Upper);
+            let theta_lo = free_area(&discs(t, 1.0, hw), Side::Lower);
+            both += 2.0 * hw * both_hi;
+            either += 2.0 * hw * (free_psi + theta_lo - both_hi);
+        }
+        let flat = w * free_psi;
+        eprintln!(
+            "swept [{}, {}], free at both {both}, at either {either}, flat {flat}",
+            got.lower, got.upper
+        );
+        assert!(got.lower <= both, "lower {} above {both}", got.lower);
+        assert!(got.upper >= either, "upper {} below {either}", got.upper);
+        ((flat - got.lower) / (flat - both)).min((got.upper - flat) / (either - flat))
+    }
+
+    /// [`swept_against_reference`] on random fields of equal discs, an object of three discs
+    /// with long levers, slices up to 1.2 rad wide, at the origin and at 1e6. The references
+    /// are first-order tight (the band is at most 1.6 times the swept area they measure), so
+    /// a band cut to 60 % fails.
     #[test]
     fn swept_bounds_contain_a_fine_reference() {
         use rand::{Rng, SeedableRng};
@@ -1120,105 +1211,38 @@ mod tests {
                     )
                 })
                 .collect();
-            let object = vec![
+            let object = [
                 Disc::new(0.0, 0.0, 0.3),
                 Disc::new(1.5, 0.5, 0.2),
                 Disc::new(-1.0, -1.2, 0.25),
             ];
-            let ball = BallModel::from_discs(obstacles, object.clone());
-            let tol = if off > 0.0 { 1e-8 } else { 1e-11 };
-            let arcs = BoundaryArcs::new(&ball, &object, tol);
-            let geo = VolumeGeometry {
-                ball: &ball,
-                arcs: &arcs,
-                object: &object,
-                tol,
-                refine: 0,
-            };
-            let (a, b) = (off - 4.5, off + 4.5);
-            let tris = [[[a, a], [b, a], [b, b]], [[a, a], [b, b], [a, b]]];
-            let free: Vec<FreeTriangle> = tris
-                .iter()
-                .map(|&p| FreeTriangle {
-                    p,
-                    rad: [0.0; 3],
-                    comp: 0,
-                })
-                .collect();
             let lo = rng.random_range(0.0..5.0);
             let w = [0.15, 0.6, 1.2][case % 3];
-            let sl = SliceInterval {
-                phi: lo + 0.5 * w,
-                lo,
-                hi: lo + w,
-            };
-            let got = geo.slice_volume(&sl, free.iter());
-            let pairs: Vec<(Disc, Disc)> = ball
-                .obstacles()
-                .iter()
-                .flat_map(|o| object.iter().map(move |d| (*o, *d)))
-                .collect();
-            // The collision discs at `t`, grown by `g` times their motion over `hw`.
-            let discs = |t: f64, g: f64, hw: f64| -> Vec<Circle> {
-                let (s, co) = t.sin_cos();
-                pairs
-                    .iter()
-                    .map(|(o, d)| Circle {
-                        q: [o.x - (co * d.x - s * d.y), o.y - (s * d.x + co * d.y)],
-                        rho: o.r + d.r + g * hw * d.x.hypot(d.y),
-                    })
-                    .collect()
-            };
-            let free_area = |d: &[Circle], side: Side| {
-                let idx: Vec<u32> = (0..d.len() as u32).collect();
-                let mut acc = Acc::default();
-                let mut pool = vec![Vec::new(); 8];
-                let mut scratch = Scratch::default();
-                for t in &tris {
-                    cell_minus_discs(t, d, &idx, 7, tol, side, &mut pool, &mut scratch, &mut acc);
-                }
-                match side {
-                    Side::Lower => acc.lower - acc.err,
-                    Side::Upper => acc.upper + acc.err,
-                }
-            };
-            let psi = sl.lo + 0.5 * sl.width();
-            let at_psi = discs(psi, 0.0, 0.0);
-            let free_psi = free_area(&at_psi, Side::Lower);
-            let n = 512;
-            let hw = 0.5 * w / n as f64;
-            let (mut both, mut either) = (0.0, 0.0);
-            for j in 0..n {
-                let t = lo + (2 * j + 1) as f64 * hw;
-                // Free at both: the union of the discs at psi and the shrunk ones at theta.
-                let mut u = at_psi.clone();
-                u.extend(discs(t, -1.0, hw));
-                let both_hi = free_area(&u, Side::Upper);
-                let theta_lo = free_area(&discs(t, 1.0, hw), Side::Lower);
-                both += 2.0 * hw * both_hi;
-                either += 2.0 * hw * (free_psi + theta_lo - both_hi);
-            }
-            let flat = w * free_psi;
-            eprintln!(
-                "case {case}: swept [{}, {}], free at both {both}, at either {either}, flat {flat}",
-                got.lower, got.upper
-            );
-            assert!(
-                got.lower <= both,
-                "case {case}: lower {} above {both}",
-                got.lower
-            );
-            assert!(
-                got.upper >= either,
-                "case {case}: upper {} below {either}",
-                got.upper
-            );
-            // How much of the band the true swept area takes up (1: all of it).
-            let used =
-                ((flat - both) / (flat - got.lower)).min((either - flat) / (got.upper - flat));
-            sharpest = sharpest.min(1.0 / used);
+            sharpest = sharpest.min(swept_against_reference(obstacles, &object, off, lo, w));
         }
         eprintln!("band / swept area, smallest: {sharpest}");
         assert!(sharpest < 1.6, "{sharpest}");
+    }
+
+    /// Two object discs whose unions nearly coincide and move apart: a row of obstacles at
+    /// period 2 and object discs at `+-(1 - delta / 2, 0)`, so at `theta` near 0 the second
+    /// union is the first shifted by `delta` along the row while they translate in opposite
+    /// directions across it. Each union's boundary lies inside the other's by at most `delta`,
+    /// less than the sweep's reach: it is exposed to the sweep and must be counted (an
+    /// exposure test that ignores the reach drops half of it and fails here).
+    #[test]
+    fn swept_bounds_count_the_boundary_another_object_disc_hides() {
+        for (off, delta) in [(0.0, 0.05), (1e6, 0.03)] {
+            let obstacles: Vec<Disc> = (-3..=3)
+                .map(|k| Disc::new(off + 2.0 * k as f64, off, 0.5))
+                .collect();
+            let object = [
+                Disc::new(1.0 - 0.5 * delta, 0.0, 0.3),
+                Disc::new(-1.0 + 0.5 * delta, 0.0, 0.3),
+            ];
+            // Not loose by construction: the lower side's band is within twice the truth.
+            let used = swept_against_reference(obstacles, &object, off, -0.075, 0.15);
+            assert!(used < 2.0, "{used}");
+        }
     }
 }
