@@ -777,14 +777,7 @@ impl TriangleIndex {
         let items = tris
             .iter()
             .map(|t| {
-                let lo = [
-                    t[0][0].min(t[1][0]).min(t[2][0]),
-                    t[0][1].min(t[1][1]).min(t[2][1]),
-                ];
-                let hi = [
-                    t[0][0].max(t[1][0]).max(t[2][0]),
-                    t[0][1].max(t[1][1]).max(t[2][1]),
-                ];
+                let (lo, hi) = super::graph::tri_box(t);
                 GeomWithData::new(Rectangle::from_corners(lo, hi), *t)
             })
             .collect();
