@@ -378,7 +378,9 @@ pub(super) fn band(
                     let s = abs_sin_integral(hi - beta) - abs_sin_integral(lo - beta);
                     let c = abs_sin_integral(hi - beta + FRAC_PI_2)
                         - abs_sin_integral(lo - beta + FRAC_PI_2);
-                    sum += c1 * s.abs() + c3 * c.abs();
+                    // The integrals move by at most the error of `beta` (a few units in the
+                    // last place) times the piece's angle: the last term covers it.
+                    sum += c1 * s.abs() + c3 * c.abs() + (c1 + c3) * 1e-12 * (hi - lo);
                 }
                 if arcs[x][1] < near[y][1] {
                     x += 1;
