@@ -1756,6 +1756,10 @@ fn pockets_free_by_less_than_the_tolerance_or_right_angled_are_kept() {
     let sol = assert_pockets_kept("tolerance pockets", &scene, &centres);
     let ratio = 0.5 * tol / sol.tolerance();
     assert!(ratio > 0.4 && ratio < 0.6, "{ratio}");
+    // Free by 2e-10 (relative 2e-10, far below the tolerance): the maybe-free test's relative
+    // slack must lean towards keeping (circumradius^2 against rad^2 (1 - 1e-9)).
+    let (scene, centres) = pocket_field(0.97 + 2e-10);
+    assert_pockets_kept("pockets free by 2e-10", &scene, &centres);
     // Rectangles of four discs (sides 1.5 and 1, half-diagonal 0.901, collision radius 0.87):
     // both Delaunay triangles are right-angled, their circumcentre (the free point) on the
     // shared diagonal, so the acute test's slack is what keeps the pocket.
