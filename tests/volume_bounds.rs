@@ -4,8 +4,9 @@
 //!
 //! Fast by default (each test under 10 s in release). The full cross-check against the cells
 //! baseline on every scene of `scenarios/suites/methods.toml` (slice at eps 0.30 r and 0.15 r,
-//! `volume_refine` 1 and 3) took 12 minutes on a shared 2-core machine (the cells baseline and
-//! the refined volumes are slow):
+//! `volume_refine` 1 and 3) took 12 minutes on a shared 2-core machine with the first bounds
+//! of issue 16, and 159 s of tests (3.5 min with the build) with the swept-band bounds on
+//! 2026-12-21 (machine shared with a niced mutants shard):
 //!
 //! ```text
 //! CAGEBENCH_LONG_VOLUME=1 cargo test --release --test volume_bounds
