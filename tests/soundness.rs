@@ -967,6 +967,19 @@ fn cells_labels_hold_at_sampled_configurations() {
         &[],
     );
     assert_cells_labels(&large, 0.1, 7, None);
+    // An object that is not symmetric about its x-axis (the bar above is), so a disc placed
+    // at its mirror image `Rot(theta) (x, -y)` shows.
+    let bent = disc_scene(
+        "unequal-grid-bent",
+        small.obstacles.discs.clone(),
+        vec![
+            Disc::new(-0.5, 0.0, 0.5),
+            Disc::new(0.5, 0.0, 0.5),
+            Disc::new(0.5, 0.8, 0.4),
+        ],
+        &[],
+    );
+    assert_cells_labels(&bent, 0.1, 9, None);
 }
 
 #[test]
