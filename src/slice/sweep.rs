@@ -29,7 +29,7 @@
 //! conservative: a circle point counts as covered only inside a disc shrunk by a further `tol`,
 //! and the arcs' integrals carry a relative margin.
 
-use super::volume::{point_near_triangles, TriangleIndex};
+use super::volume::{point_near_triangles, Arm, TriangleIndex};
 use crate::collision::BallModel;
 use crate::geometry::{Disc, P2};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
@@ -108,13 +108,6 @@ impl BoundaryArcs {
         let (start, arcs) = &self.sets[self.of_object[obj]];
         &arcs[start[ob] as usize..start[ob + 1] as usize]
     }
-}
-
-/// Per object disc: `Rot(psi) Y` and the lever `|Y|`.
-#[derive(Clone, Copy, Debug)]
-pub(super) struct Group {
-    pub rot: [f64; 2],
-    pub lever: f64,
 }
 
 /// Band areas (area x radians) over one sub-interval: what the lower bound loses and what the
@@ -232,7 +225,7 @@ pub(super) struct BandScratch {
 /// fewer circle points covered).
 pub(super) fn band(
     circles: &[SweptCircle],
-    groups: &[Group],
+    groups: &[Arm],
     h: f64,
     tol: f64,
     tris: &TriangleIndex,

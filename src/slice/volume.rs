@@ -72,7 +72,7 @@
 
 use super::cells::FreeTriangle;
 use super::partition::SliceInterval;
-use super::sweep::{band, BandScratch, BoundaryArcs, Group, SweptCircle};
+use super::sweep::{band, BandScratch, BoundaryArcs, SweptCircle};
 use crate::collision::BallModel;
 use crate::geometry::{point_triangle_distance2, Disc};
 use rstar::primitives::{GeomWithData, Rectangle};
@@ -118,11 +118,12 @@ struct Pair {
     ob: u32,
 }
 
-/// An object disc's offset `Rot(mid) Y` at a slice's middle orientation and its lever `|Y|`.
+/// An object disc's offset `Rot(phi) Y` at an orientation `phi` (a slice's middle, or a
+/// sub-interval's centre) and its lever `|Y|`.
 #[derive(Clone, Copy, Debug)]
-struct Arm {
-    rot: [f64; 2],
-    lever: f64,
+pub(super) struct Arm {
+    pub rot: [f64; 2],
+    pub lever: f64,
 }
 
 /// A disc `B(q, rho)` in the plane.
@@ -595,7 +596,11 @@ impl VolumeGeometry<'_> {
 
     /// Per object disc, its offset `Rot(mid) Y` at the slice's middle and its lever `|Y|`.
     fn arms(&self, sl: &SliceInterval) -> Vec<Arm> {
-        let (s, co) = (0.5 * (sl.lo + sl.hi)).sin_cos();
+        self.arms_at((0.5 * (sl.lo + sl.hi)).sin_cos())
+    }
+
+    /// Per object disc, `Rot(phi) Y` and `|Y|`, for `(sin phi, cos phi) = (s, co)`.
+    fn arms_at(&self, (s, co): (f64, f64)) -> Vec<Arm> {
         self.object
             .iter()
             .map(|d| Arm {
@@ -726,14 +731,7 @@ impl VolumeGeometry<'_> {
                 arcs: self.arcs.arcs(p.obj as usize, p.ob as usize),
             })
             .collect();
-        let groups: Vec<Group> = self
-            .object
-            .iter()
-            .map(|d| Group {
-                rot: [co * d.x - s * d.y, s * d.x + co * d.y],
-                lever: d.x.hypot(d.y),
-            })
-            .collect();
+        let groups = self.arms_at((s, co));
         let b = band(
             &circles,
             &groups,
