@@ -148,6 +148,18 @@ impl BallModel {
             .map(|k| &self.obstacles[k])
     }
 
+    /// Every obstacle disc whose centre lies in the closed box `[lo, hi]`, as indices into
+    /// [`Self::obstacles`].
+    pub fn obstacle_indices_in_box(
+        &self,
+        lo: [f64; 2],
+        hi: [f64; 2],
+    ) -> impl Iterator<Item = usize> + '_ {
+        self.tree
+            .locate_in_envelope(&AABB::from_corners(lo, hi))
+            .map(|e| e.data)
+    }
+
     /// [`Self::obstacles_near_triangle`], as indices into [`Self::obstacles`].
     pub fn obstacle_indices_near_triangle(
         &self,

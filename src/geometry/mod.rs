@@ -3,9 +3,11 @@
 //!
 //! Everything is `f64`. Points are `nalgebra::Point2<f64>`.
 
+mod bins;
 mod enclosing;
 mod polygon;
 
+pub use bins::PointBins;
 pub use enclosing::smallest_enclosing_circle;
 pub use polygon::{orient, point_segment_distance, segments_intersect, Polygon, PolygonProblem};
 

@@ -31,7 +31,7 @@
 
 use super::volume::{point_near_triangles, Arm, TriangleIndex};
 use crate::collision::BallModel;
-use crate::geometry::{Disc, P2};
+use crate::geometry::{Disc, PointBins, P2};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 /// One collision disc at `psi`: centre `q`, radius `rho`, of object disc `group`, with the
@@ -216,8 +216,6 @@ pub(super) struct BandScratch {
     low: Vec<[f64; 2]>,
     up: Vec<[f64; 2]>,
     arcs: Vec<[f64; 2]>,
-    start: Vec<u32>,
-    items: Vec<u32>,
 }
 
 /// The band of sub-interval half-width `h` for the collision discs `circles` at `psi`
@@ -236,53 +234,16 @@ pub(super) fn band(
     if circles.is_empty() || rho_max.is_nan() || rho_max <= 0.0 || h.is_nan() || h <= 0.0 {
         return out;
     }
-    // A grid of cells at least `2 rho_max` wide: two discs that overlap have their centres in
-    // the same or neighbouring cells. Stored as lists per cell (`start` offsets into `items`).
-    let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
-    for c in circles {
-        x0 = x0.min(c.q[0]);
-        y0 = y0.min(c.q[1]);
-        x1 = x1.max(c.q[0]);
-        y1 = y1.max(c.q[1]);
-    }
-    let mut cell = 2.0 * rho_max;
-    let cap = 16.0 * circles.len() as f64 + 1024.0;
-    while ((x1 - x0) / cell + 1.0) * ((y1 - y0) / cell + 1.0) > cap {
-        cell *= 2.0;
-    }
-    let nx = ((x1 - x0) / cell) as usize + 1;
-    let ny = ((y1 - y0) / cell) as usize + 1;
-    let key = |q: [f64; 2]| {
-        let ix = (((q[0] - x0) / cell) as usize).min(nx - 1);
-        let iy = (((q[1] - y0) / cell) as usize).min(ny - 1);
-        (ix, iy)
-    };
+    // Two discs that overlap have centres within `2 rho_max`: binned by cells that wide, the
+    // other discs a circle may meet are among those of the box of that reach about it.
+    let centres: Vec<[f64; 2]> = circles.iter().map(|c| c.q).collect();
+    let bins = PointBins::new(&centres, 2.0 * rho_max);
     let BandScratch {
         near,
         low,
         up,
         arcs,
-        start,
-        items,
     } = scratch;
-    start.clear();
-    start.resize(nx * ny + 1, 0);
-    for c in circles {
-        let (ix, iy) = key(c.q);
-        start[ix + nx * iy + 1] += 1;
-    }
-    for k in 0..nx * ny {
-        start[k + 1] += start[k];
-    }
-    items.clear();
-    items.resize(circles.len(), 0);
-    let mut fill: Vec<u32> = start[..nx * ny].to_vec();
-    for (k, c) in circles.iter().enumerate() {
-        let (ix, iy) = key(c.q);
-        let f = &mut fill[ix + nx * iy];
-        items[*f as usize] = k as u32;
-        *f += 1;
-    }
     let (c1, c3) = (0.5 * h * h, h * h * h / 3.0);
     for (a, ca) in circles.iter().enumerate() {
         let ga = groups[ca.group as usize];
@@ -322,36 +283,32 @@ pub(super) fn band(
         }
         // The parts of the circle that discs of the other object discs hold (shrunk by the
         // sweep's reach): a point there is not where the sweep starts.
-        let (kx, ky) = key(ca.q);
         low.clear();
         up.clear();
         let (mut low_full, mut up_full) = (false, false);
-        for ix in kx.saturating_sub(1)..(kx + 2).min(nx) {
-            for iy in ky.saturating_sub(1)..(ky + 2).min(ny) {
-                let cellk = ix + nx * iy;
-                for &b in &items[start[cellk] as usize..start[cellk + 1] as usize] {
-                    let cb = circles[b as usize];
-                    if b as usize == a || cb.group == ca.group {
-                        continue;
-                    }
-                    let rl = cb.rho - h * ga.lever - tol;
-                    let gx = (bb[0][0] - cb.q[0]).max(cb.q[0] - bb[1][0]).max(0.0);
-                    let gy = (bb[0][1] - cb.q[1]).max(cb.q[1] - bb[1][1]).max(0.0);
-                    if gx * gx + gy * gy >= rl * rl {
-                        continue;
-                    }
-                    let lb = groups[cb.group as usize].lever;
-                    let ru = cb.rho - h * (ga.lever + lb) - tol;
-                    covered_by_two(
-                        ca.q,
-                        ca.rho,
-                        cb.q,
-                        [rl, ru],
-                        [&mut *low, &mut *up],
-                        [&mut low_full, &mut up_full],
-                    );
-                }
+        let r2 = 2.0 * rho_max * (1.0 + 1e-9);
+        let (qlo, qhi) = ([ca.q[0] - r2, ca.q[1] - r2], [ca.q[0] + r2, ca.q[1] + r2]);
+        for b in bins.in_box(qlo, qhi) {
+            let cb = circles[b as usize];
+            if b as usize == a || cb.group == ca.group {
+                continue;
             }
+            let rl = cb.rho - h * ga.lever - tol;
+            let gx = (bb[0][0] - cb.q[0]).max(cb.q[0] - bb[1][0]).max(0.0);
+            let gy = (bb[0][1] - cb.q[1]).max(cb.q[1] - bb[1][1]).max(0.0);
+            if gx * gx + gy * gy >= rl * rl {
+                continue;
+            }
+            let lb = groups[cb.group as usize].lever;
+            let ru = cb.rho - h * (ga.lever + lb) - tol;
+            covered_by_two(
+                ca.q,
+                ca.rho,
+                cb.q,
+                [rl, ru],
+                [&mut *low, &mut *up],
+                [&mut low_full, &mut up_full],
+            );
         }
         let beta = ga.rot[1].atan2(ga.rot[0]);
         for (full, other, total) in [

@@ -74,7 +74,7 @@ use super::cells::FreeTriangle;
 use super::partition::SliceInterval;
 use super::sweep::{band, BandScratch, BoundaryArcs, SweptCircle};
 use crate::collision::BallModel;
-use crate::geometry::{point_triangle_distance2, Disc};
+use crate::geometry::{point_triangle_distance2, Disc, PointBins};
 use rstar::primitives::{GeomWithData, Rectangle};
 use rstar::{RTree, AABB};
 
@@ -564,31 +564,79 @@ pub struct VolumeGeometry<'a> {
 }
 
 impl VolumeGeometry<'_> {
-    /// Every obstacle-object pair whose collision disc may touch the triangle in some
-    /// sub-interval of `sl`. `arms` holds, per object disc, `Rot(mid) Y` and the lever `|Y|`
-    /// ([`Self::arms`]).
-    fn pairs_near(&self, t: &[[f64; 2]; 3], sl: &SliceInterval, arms: &[Arm]) -> Vec<Pair> {
+    /// Per triangle of `tris`, every obstacle-object pair whose collision disc may touch it in
+    /// some sub-interval of `sl`. `arms` holds, per object disc, `Rot(mid) Y` and the lever
+    /// `|Y|` ([`Self::arms`]). The obstacles near the triangles are binned once
+    /// ([`PointBins`]); each triangle then tests those of the cells its reach meets.
+    fn pairs_near(
+        &self,
+        tris: &[[[f64; 2]; 3]],
+        sl: &SliceInterval,
+        arms: &[Arm],
+    ) -> Vec<Vec<Pair>> {
+        let mut out = vec![Vec::new(); tris.len()];
+        if tris.is_empty() || self.object.is_empty() {
+            return out;
+        }
         let w = sl.width();
         let r_max = self.ball.max_obstacle_radius();
-        let mut out = Vec::new();
-        for (obj, (d, arm)) in self.object.iter().zip(arms).enumerate() {
-            // A sub-interval of half-width h centred at psi has |psi - mid| + h <= w / 2 (times
-            // 1 + 4 eps, h's rounding up): its collision centre X - Rot(psi) Y lies within
-            // |psi - mid| lever of X - Rot(mid) Y, its grown radius is r + h lever + tol, and a
-            // disc counts as touching a cell within that radius + 2 tol. So a pair that touches
-            // a cell has X within this reach of the triangle shifted by Rot(mid) Y.
-            let moved = t.map(|v| [v[0] + arm.rot[0], v[1] + arm.rot[1]]);
-            let reach = d.r + r_max + 0.5 * w * arm.lever * (1.0 + 1e-9) + 4.0 * self.tol;
-            let obstacles = self.ball.obstacles();
-            for k in self.ball.obstacle_indices_near_triangle(&moved, reach) {
-                let o = obstacles[k];
-                out.push(Pair {
-                    x: [o.x, o.y],
-                    y: [d.x, d.y],
-                    r: d.r + o.r,
-                    obj: obj as u32,
-                    ob: k as u32,
-                });
+        // A sub-interval of half-width h centred at psi has |psi - mid| + h <= w / 2 (times
+        // 1 + 4 eps, h's rounding up): its collision centre X - Rot(psi) Y lies within
+        // |psi - mid| lever of X - Rot(mid) Y, its grown radius is r + h lever + tol, and a
+        // disc counts as touching a cell within that radius + 2 tol. So a pair that touches
+        // a cell has X within this reach of the triangle shifted by Rot(mid) Y (rounded up).
+        let reach: Vec<f64> = self
+            .object
+            .iter()
+            .zip(arms)
+            .map(|(d, arm)| {
+                (d.r + r_max + 0.5 * w * arm.lever * (1.0 + 1e-9) + 4.0 * self.tol) * (1.0 + 1e-9)
+            })
+            .collect();
+        let (mut lo, mut hi) = super::graph::tri_box(&tris[0]);
+        for t in &tris[1..] {
+            let (a, b) = super::graph::tri_box(t);
+            lo = [lo[0].min(a[0]), lo[1].min(a[1])];
+            hi = [hi[0].max(b[0]), hi[1].max(b[1])];
+        }
+        // The obstacles that some triangle shifted by some arm can reach, binned.
+        let (mut blo, mut bhi) = ([f64::MAX; 2], [f64::MIN; 2]);
+        for (arm, &e) in arms.iter().zip(&reach) {
+            for k in 0..2 {
+                let pad = e * (1.0 + 1e-9);
+                blo[k] = blo[k].min((lo[k] + arm.rot[k]) - pad);
+                bhi[k] = bhi[k].max((hi[k] + arm.rot[k]) + pad);
+            }
+        }
+        let obstacles = self.ball.obstacles();
+        let near: Vec<usize> = self.ball.obstacle_indices_in_box(blo, bhi).collect();
+        let centres: Vec<[f64; 2]> = near
+            .iter()
+            .map(|&k| [obstacles[k].x, obstacles[k].y])
+            .collect();
+        let e_max = reach.iter().copied().fold(0.0, f64::max);
+        let bins = PointBins::new(&centres, e_max);
+        for (t, pairs) in tris.iter().zip(&mut out) {
+            for (obj, ((d, arm), &e)) in self.object.iter().zip(arms).zip(&reach).enumerate() {
+                let moved = t.map(|v| [v[0] + arm.rot[0], v[1] + arm.rot[1]]);
+                let (a, b) = super::graph::tri_box(&moved);
+                let pad = e * (1.0 + 1e-9);
+                let (qlo, qhi) = ([a[0] - pad, a[1] - pad], [b[0] + pad, b[1] + pad]);
+                for i in bins.in_box(qlo, qhi) {
+                    let c = centres[i as usize];
+                    if point_triangle_distance2(&moved, c) > e * e {
+                        continue;
+                    }
+                    let k = near[i as usize];
+                    let o = obstacles[k];
+                    pairs.push(Pair {
+                        x: c,
+                        y: [d.x, d.y],
+                        r: d.r + o.r,
+                        obj: obj as u32,
+                        ob: k as u32,
+                    });
+                }
             }
         }
         out
@@ -619,7 +667,7 @@ impl VolumeGeometry<'_> {
     ) -> SliceVolume {
         let tris: Vec<[[f64; 2]; 3]> = tris.map(|t| t.p).collect();
         let arms = self.arms(sl);
-        let pairs: Vec<Vec<Pair>> = tris.iter().map(|t| self.pairs_near(t, sl, &arms)).collect();
+        let pairs = self.pairs_near(&tris, sl, &arms);
         // Every pair near some triangle, once: the collision discs whose boundaries may sweep.
         let mut all: Vec<Pair> = pairs.iter().flatten().copied().collect();
         let key = |p: &Pair| (p.obj, p.ob);
@@ -1030,20 +1078,28 @@ mod tests {
                 hi: lo + w,
             };
             let arms = geo.arms(&sl);
-            for _ in 0..40 {
-                let c = [
-                    off + rng.random_range(-5.0..5.0),
-                    off + rng.random_range(-5.0..5.0),
-                ];
-                let s = rng.random_range(0.05..1.5);
-                let t = [0, 1, 2].map(|_| {
-                    [
-                        c[0] + rng.random_range(-s..s),
-                        c[1] + rng.random_range(-s..s),
-                    ]
-                });
-                let got: std::collections::BTreeSet<[u64; 4]> = geo
-                    .pairs_near(&t, &sl, &arms)
+            // One call for many triangles (the obstacles are binned once per call), and one
+            // for a single triangle.
+            let tris: Vec<[[f64; 2]; 3]> = (0..40)
+                .map(|_| {
+                    let c = [
+                        off + rng.random_range(-5.0..5.0),
+                        off + rng.random_range(-5.0..5.0),
+                    ];
+                    let s = rng.random_range(0.05..1.5);
+                    [0, 1, 2].map(|_| {
+                        [
+                            c[0] + rng.random_range(-s..s),
+                            c[1] + rng.random_range(-s..s),
+                        ]
+                    })
+                })
+                .collect();
+            let mut found = geo.pairs_near(&tris, &sl, &arms);
+            found[0] = geo.pairs_near(&tris[..1], &sl, &arms).remove(0);
+            for (t, pairs) in tris.iter().zip(&found) {
+                let t = *t;
+                let got: std::collections::BTreeSet<[u64; 4]> = pairs
                     .iter()
                     .map(|p| [p.x[0], p.x[1], p.y[0], p.y[1]].map(f64::to_bits))
                     .collect();
