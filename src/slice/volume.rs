@@ -42,17 +42,18 @@
 //! area of its intersection with the disc ([`triangle_disc_area`]). Two or more are measured by
 //! power cells ([`power_pieces_area`]): the radical lines of the touching discs cut the cell
 //! into pieces, one per disc, in which the union is that disc alone, so the union's area in the
-//! cell is a sum of polygon-disc areas; the lines are moved by a rounding margin outwards for
-//! the lower bound (the pieces cover) and inwards for the upper bound (they are disjoint).
-//! Cells still touched by more discs at the depth limit count the area minus the sum of the
-//! discs' areas for the lower and minus the largest for the upper bound (Bonferroni). Interior
+//! cell is a sum of polygon-disc areas; the lines are moved outwards by a rounding margin, so
+//! the computed pieces cover the exact ones (the lower bound), and the upper bound takes back
+//! what the covering pieces may add: the strips between moved and exact lines. Cells still
+//! touched by more discs at the depth limit count the area minus the sum of the discs' areas
+//! for the lower and minus the largest for the upper bound (Bonferroni). One pass gives both
+//! bounds (before issue 16's third pass, the upper bound had a pass of its own). Interior
 //! cells resolve at once and cells near the union's boundary once few discs are left, so the
 //! work grows with the boundary, not with the region's area.
 //!
 //! **Nested refinement.** `volume_refine = L` computes, per slice, every node `V` of the binary
 //! tree of sub-intervals down to depth `L` (cell depth `BASE_CELL_DEPTH + CELL_DEPTH_STEP a` at
-//! tree depth `a` for the lower bound, `UPPER_DEPTH_SAVING` less for the upper bound) and
-//! combines bottom-up: `lower(V) = max(own, lower(V1) + lower(V2))`,
+//! tree depth `a`) and combines bottom-up: `lower(V) = max(own, lower(V1) + lower(V2))`,
 //! `upper(V) = min(own, upper(V1) + upper(V2))`. Level `L + 1` only adds nodes below the leaves
 //! of level `L`, so its interval lies inside level `L`'s by construction (floats included: the
 //! same nodes are computed the same way). The cost is at most twice the finest level's.
@@ -61,9 +62,11 @@
 //! about 45 units in the last place of the coordinates): a disc counts as not touching a cell
 //! only when its computed distance exceeds its radius + tol, as containing it only when every
 //! vertex is closer than its radius - tol. The lower side grows each disc by a further `tol`
-//! and the upper side shrinks it by `tol` before the closed-form area, which covers the
-//! rounding of the disc centres (a few units in the last place of the coordinates) and of
-//! `psi`. The closed-form area and each cell's area carry an explicit absolute error bound (see
+//! and the upper side shrinks it by `tol`, which covers the rounding of the disc centres (a few
+//! units in the last place of the coordinates) and of `psi`. Both are measured with the grown
+//! discs: shrinking a disc by `2 tol` frees at most its annulus of that width, which meets a
+//! convex cell in area at most `2 tol` times the cell's perimeter (see [`cell_minus_discs`]),
+//! and the upper side adds that per disc that touches the cell. The closed-form area and each cell's area carry an explicit absolute error bound (see
 //! [`triangle_disc_area`]); the sub-cells' vertices are rounded midpoints, so the sub-cells
 //! tile their parent up to slivers of area at most `4 eps M` times the parent's perimeter
 //! (`M` the coordinates' magnitude), which is added to the error too. Each area sum is then
@@ -84,10 +87,6 @@ pub const MAX_VOLUME_REFINE: u32 = 10;
 pub const BASE_CELL_DEPTH: u32 = 4;
 /// Extra cell depth per level of the sub-interval tree.
 pub const CELL_DEPTH_STEP: u32 = 1;
-/// The upper bound's cells stop this many levels earlier: its depth-limited cells (more than
-/// [`POWER_CLIP_MAX`] discs) are bounded by the largest single disc (tight), the lower
-/// bound's by the sum of all (loose).
-pub const UPPER_DEPTH_SAVING: u32 = 2;
 
 const EPS: f64 = f64::EPSILON;
 
@@ -247,15 +246,6 @@ fn sub_cells(t: &[[f64; 2]; 3]) -> [[[f64; 2]; 3]; 4] {
     ]
 }
 
-/// Which bound of `area(cell minus union)` a pass computes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Side {
-    /// A lower bound on the free area (pieces that cover the union).
-    Lower,
-    /// An upper bound on the free area (disjoint pieces inside the union).
-    Upper,
-}
-
 /// Reused buffers of [`power_pieces_area`] (it runs for most cells near the union's boundary).
 #[derive(Default)]
 struct Scratch {
@@ -270,15 +260,22 @@ pub const POWER_CLIP_MAX: usize = 32;
 
 /// `poly` (counter-clockwise, coordinates relative to the cell's centroid) clipped to the
 /// half-plane `g(x) = 2 x . w + k <= 0`, in place; `out` is scratch. Returns whether a cut
-/// was made (a vertex was computed).
-fn clip_half_plane(poly: &mut Vec<[f64; 2]>, out: &mut Vec<[f64; 2]>, w: [f64; 2], k: f64) -> bool {
+/// was made (a vertex was computed), and the largest computed `g` at the vertices before.
+fn clip_half_plane(
+    poly: &mut Vec<[f64; 2]>,
+    out: &mut Vec<[f64; 2]>,
+    w: [f64; 2],
+    k: f64,
+) -> (bool, f64) {
     let g = |x: [f64; 2]| 2.0 * (x[0] * w[0] + x[1] * w[1]) + k;
     out.clear();
     let n = poly.len();
     let mut cut = false;
+    let mut g_max = f64::NEG_INFINITY;
     for i in 0..n {
         let (c, d) = (poly[i], poly[(i + 1) % n]);
         let (gc, gd) = (g(c), g(d));
+        g_max = g_max.max(gc);
         if gc <= 0.0 {
             out.push(c);
         }
@@ -289,7 +286,7 @@ fn clip_half_plane(poly: &mut Vec<[f64; 2]>, out: &mut Vec<[f64; 2]>, w: [f64; 2
         }
     }
     std::mem::swap(poly, out);
-    cut
+    (cut, g_max)
 }
 
 /// Signed area of `poly ∩ B(q, rho)` over the polygon's edges (as [`triangle_disc_area`]),
@@ -326,20 +323,27 @@ fn radical_margin(rel: &[Circle], x_max: f64, m: f64) -> f64 {
     2.0 * (32.0 * EPS * terms + coords)
 }
 
-/// The area of `cell ∩ union of discs[touching]` bounded from above ([`Side::Lower`]: the
-/// free area's lower bound needs it large) or from below ([`Side::Upper`]), with its error.
+/// Bounds on the area of `cell ∩ union of discs[touching]`: `(covers, within, err)` with
+/// `within - err <= area <= covers + err`.
 ///
 /// The power cells split the union: on the side of the radical line of `D_i` and `D_j` where
 /// `pow_i <= pow_j` (`pow_i(x) = |x - q_i|^2 - rho_i^2`), a point of `D_j` has `pow_i <=
 /// pow_j < 0` and lies in `D_i`. So the union meets the piece `P_i = cell ∩ {pow_i <= pow_j
 /// for all j}` exactly in `D_i ∩ P_i`, and the pieces tile the cell. Each radical line is
-/// moved by a margin `mu` in power units: outwards (`pow_i - pow_j <= mu`) the computed
-/// pieces cover the exact ones, inwards (`<= -mu`) they lie inside them and are disjoint.
-/// `mu` is twice a bound on the rounding of `pow_i - pow_j` at any point of the cell (its
-/// terms, the rounding of the relative coordinates, each of magnitude at most `eps M`): a
-/// computed crossing then lies where the exact difference is within `mu / 2` of the moved
-/// line, so on the right side of the exact one. A pair of disjoint discs needs no line (the
-/// radical line misses both; for the inward side they must be disjoint with a margin).
+/// moved outwards by a margin `mu` in power units (`pow_i - pow_j <= mu`), so the computed
+/// pieces `P'_i` cover the exact ones: `mu` is twice a bound on the rounding of `pow_i - pow_j`
+/// at any point of the cell (its terms, the rounding of the relative coordinates, each of
+/// magnitude at most `eps M`), and a computed crossing lies where the exact difference is
+/// within `mu / 2` of the moved line, so on the right side of the exact one. A pair of
+/// disjoint discs needs no line (the radical line misses both). `covers` is the sum of the
+/// areas of `D_i ∩ P'_i`.
+///
+/// `within` subtracts what the covering pieces can add: `P'_i minus P_i` lies in the strips
+/// `0 < pow_i - pow_j <= 3 mu / 2` of the lines that cut it, each of width `3 mu / (4 |q_i -
+/// q_j|)` (the gradient of `pow_i - pow_j` is `2 (q_j - q_i)`) and so of area at most that
+/// times the cell's diameter `2 x_max`; and the growth of a disc that absorbed a nearly
+/// concentric one (below), at most the area of the annulus it grew by.
+///
 /// Errors added: the areas of each piece's disc part ([`polygon_disc_area`]); slivers of
 /// `4 eps M` times the cell's perimeter per cut (the crossings' rounding off their edge); and
 /// `2 eps M (1 + 3 k) perimeter` for the relative coordinates (the cell's edges and the `k`
@@ -349,9 +353,8 @@ fn power_pieces_area(
     t: &[[f64; 2]; 3],
     discs: &[Circle],
     touching: &[u32],
-    side: Side,
     scratch: &mut Scratch,
-) -> (f64, f64) {
+) -> (f64, f64, f64) {
     let c = [
         (t[0][0] + t[1][0] + t[2][0]) / 3.0,
         (t[0][1] + t[1][1] + t[2][1]) / 3.0,
@@ -374,10 +377,6 @@ fn power_pieces_area(
             rho: d.rho,
         }
     }));
-    let sign = match side {
-        Side::Lower => 1.0,
-        Side::Upper => -1.0,
-    };
     // Most dominant first (lowest power at the centroid): the pieces of dominated discs then
     // empty after a few cuts.
     rel.sort_unstable_by(|a, b| {
@@ -387,8 +386,9 @@ fn power_pieces_area(
     });
     let mu = radical_margin(rel, x_max, m);
     // Nearly concentric pairs (centres closer than 4 sqrt(mu)) would move their radical line
-    // by `mu / 2d`, a wide strip: the smaller disc goes, and on the lower side the larger one
-    // grows to hold it (by at most the distance, rounded up); the upper side may drop discs.
+    // by `mu / 2d`, a wide strip: the smaller disc goes, and the larger one grows to hold it
+    // (by at most the distance, rounded up); `grown` bounds the area that adds.
+    let mut grown = 0.0;
     let mut i = 0;
     while i < rel.len() {
         let mut j = i + 1;
@@ -400,9 +400,11 @@ fn power_pieces_area(
                 continue;
             }
             let (big, small) = if a.rho >= b.rho { (i, j) } else { (j, i) };
-            if side == Side::Lower {
-                let hold = (d2.sqrt() + rel[small].rho + 4.0 * EPS * m) * (1.0 + 4.0 * EPS);
-                rel[big].rho = rel[big].rho.max(hold);
+            let hold = (d2.sqrt() + rel[small].rho + 4.0 * EPS * m) * (1.0 + 4.0 * EPS);
+            let was = rel[big].rho;
+            if hold > was {
+                grown += std::f64::consts::PI * (hold - was) * (hold + was) * (1.0 + 8.0 * EPS);
+                rel[big].rho = hold;
             }
             rel.swap_remove(small);
             if small == i {
@@ -414,11 +416,15 @@ fn power_pieces_area(
     }
     let mut total = 0.0;
     let mut err = 2.0 * EPS * m * (1.0 + 3.0 * rel.len() as f64) * per;
+    // The strips' area bound: per piece, its diameter times the sum of `mu / d` over the
+    // lines whose strip it may meet.
+    let mut strips = 0.0;
     for (i, a) in rel.iter().enumerate() {
         poly.clear();
         poly.extend_from_slice(&cell);
         let na2 = a.q[0] * a.q[0] + a.q[1] * a.q[1];
         let mut cuts = 0u32;
+        let mut inv_d = 0.0;
         for (j, b) in rel.iter().enumerate() {
             if j == i {
                 continue;
@@ -432,8 +438,14 @@ fn power_pieces_area(
             let w = [b.q[0] - a.q[0], b.q[1] - a.q[1]];
             let nb2 = b.q[0] * b.q[0] + b.q[1] * b.q[1];
             let k = (na2 - nb2) - (a.rho * a.rho - b.rho * b.rho);
-            if clip_half_plane(poly, out, w, k - sign * mu) {
-                cuts += 1;
+            let (cut, g_max) = clip_half_plane(poly, out, w, k - mu);
+            cuts += u32::from(cut);
+            // The piece meets the strip of this line unless every vertex has computed
+            // `pow_i - pow_j <= -mu` (then the exact difference is below `-mu / 2` there, and
+            // by convexity on the whole piece, which later cuts only shrink). d2 > 16 mu here
+            // (nearly concentric pairs are gone), so d is at least 4 sqrt(mu).
+            if g_max > -2.0 * mu {
+                inv_d += 1.0 / d2.sqrt();
             }
             if poly.len() < 3 {
                 break;
@@ -445,13 +457,33 @@ fn power_pieces_area(
         let (area, e) = polygon_disc_area(poly, a.q, a.rho, x_max + 2.0 * na2.sqrt() + a.rho);
         total += area;
         err += e + 4.0 * EPS * m * per * cuts as f64;
+        // A strip of width 3 mu / (4 d) (rounded up: mu / d) meets the piece, a convex set, in
+        // at most that times its diameter, at most its bounding box's diagonal.
+        if inv_d > 0.0 {
+            let (mut lo, mut hi) = ([f64::MAX; 2], [f64::MIN; 2]);
+            for v in poly.iter() {
+                for k in 0..2 {
+                    lo[k] = lo[k].min(v[k]);
+                    hi[k] = hi[k].max(v[k]);
+                }
+            }
+            strips += mu * inv_d * (hi[0] - lo[0]).hypot(hi[1] - lo[1]);
+        }
     }
-    (total, err)
+    let extra = (strips + grown) * (1.0 + 1e-9);
+    (total, total - extra, err)
 }
 
-/// Accumulates bounds on `area(t minus union of discs[idx])` into `acc`: the `side` bound is
-/// tight, the other one trivial where the cell is measured by power clipping. `pool[d]` is the
-/// scratch list of the discs touching a cell of depth `d` (one live cell per depth).
+/// Accumulates bounds on `area(t minus union of discs[idx])` into `acc`, for the discs of
+/// `discs` (the grown ones, radius `rho = r + tol`) on the lower side and the same discs
+/// shrunk by `2 tol` on the upper. `pool[d]` is the scratch list of the discs touching a cell
+/// of depth `d` (one live cell per depth).
+///
+/// The upper side comes from the same measurement: shrinking the discs by `2 tol` frees at
+/// most the annuli `rho - 2 tol < |x - q| <= rho` of the discs that touch the cell, and such
+/// an annulus meets a convex cell `K` in area at most `2 tol per(K)` (each circle in between
+/// meets `K` in arcs on the boundary of their convex hull, which lies in `K`, so of length at
+/// most `per(K)`).
 #[allow(clippy::too_many_arguments)]
 fn cell_minus_discs(
     t: &[[f64; 2]; 3],
@@ -459,7 +491,6 @@ fn cell_minus_discs(
     idx: &[u32],
     depth: u32,
     tol: f64,
-    side: Side,
     pool: &mut [Vec<u32>],
     scratch: &mut Scratch,
     acc: &mut Acc,
@@ -469,6 +500,9 @@ fn cell_minus_discs(
         return;
     }
     let (c, rho_c) = enclosing_disc(t);
+    let per = perimeter(t);
+    // What shrinking one disc frees in the cell, rounded up.
+    let annulus = 2.0 * tol * per * (1.0 + 1e-9);
     let (mine, rest) = pool.split_first_mut().expect("a scratch list per depth");
     let mut touching = std::mem::take(mine);
     touching.clear();
@@ -485,8 +519,11 @@ fn cell_minus_discs(
             && t.iter()
                 .all(|v| (v[0] - d.q[0]).powi(2) + (v[1] - d.q[1]).powi(2) < lim * lim)
         {
-            // The cell lies inside this disc: nothing of it is free.
-            acc.terms += 1;
+            // The cell lies inside this disc: nothing of it is free; shrunk by `2 tol`, the
+            // disc still holds the cell but for the annulus `lim - tol < |x - q| < lim`.
+            acc.upper += annulus.min(area);
+            acc.err += 4.0 * EPS * annulus;
+            acc.terms += 2;
             *mine = touching;
             return;
         }
@@ -497,25 +534,20 @@ fn cell_minus_discs(
         }
     }
     let m = magnitude(t);
-    let own_err = 4.0 * EPS * area + 2.0 * EPS * m * perimeter(t);
+    let own_err = 4.0 * EPS * area + 2.0 * EPS * m * per;
+    let freed = annulus * touching.len() as f64;
     if touching.is_empty() {
         acc.lower += area;
         acc.upper += area;
         acc.err += own_err;
         acc.terms += 2;
     } else if touching.len() > 1 && touching.len() <= POWER_CLIP_MAX {
-        // A few discs: exact up to the margins, by power cells; the other side gets the
-        // trivial bound (0 for the lower, the area for the upper).
-        let (covered, err) = power_pieces_area(t, discs, &touching, side, scratch);
-        match side {
-            Side::Lower => {
-                acc.lower += (area - covered).max(0.0);
-                acc.upper += area;
-            }
-            Side::Upper => acc.upper += (area - covered).max(0.0),
-        }
+        // A few discs: exact up to the margins, by power cells.
+        let (covers, within, err) = power_pieces_area(t, discs, &touching, scratch);
+        acc.lower += (area - covers).max(0.0);
+        acc.upper += (area - within + freed).min(area);
         acc.err += err + own_err;
-        acc.terms += 2 + 2 * touching.len() as u64;
+        acc.terms += 3 + 2 * touching.len() as u64;
     } else if touching.len() == 1 || depth == 0 {
         // Exact with one disc; with more, the union's area in the cell lies between the
         // largest single disc's and the sum of all (Bonferroni).
@@ -528,24 +560,14 @@ fn cell_minus_discs(
             err += e;
         }
         acc.lower += (area - sum).max(0.0);
-        acc.upper += (area - max).max(0.0);
+        acc.upper += (area - max + annulus).min(area);
         acc.err += err;
-        acc.terms += 2 + 2 * touching.len() as u64;
+        acc.terms += 3 + 2 * touching.len() as u64;
     } else {
         // The rounded midpoints tile the cell up to slivers along its edges.
-        acc.err += 4.0 * EPS * m * perimeter(t);
+        acc.err += 4.0 * EPS * m * per;
         for s in sub_cells(t) {
-            cell_minus_discs(
-                &s,
-                discs,
-                &touching,
-                depth - 1,
-                tol,
-                side,
-                rest,
-                scratch,
-                acc,
-            );
+            cell_minus_discs(&s, discs, &touching, depth - 1, tol, rest, scratch, acc);
         }
     }
     *mine = touching;
@@ -715,10 +737,8 @@ impl VolumeGeometry<'_> {
             [x[0] - (co * y[0] - s * y[1]), x[1] - (s * y[0] + co * y[1])]
         };
         let depth = BASE_CELL_DEPTH + CELL_DEPTH_STEP * a;
-        let mut low = Acc::default();
-        let mut up = Acc::default();
+        let mut acc = Acc::default();
         let mut grown = Vec::new();
-        let mut shrunk = Vec::new();
         let mut idx: Vec<u32> = Vec::new();
         // pool[0] serves the root cell (depth `depth`), pool[depth] the deepest.
         let mut pool: Vec<Vec<u32>> = vec![Vec::new(); depth as usize + 1];
@@ -727,48 +747,26 @@ impl VolumeGeometry<'_> {
         for (t, ps) in ctx.tris.iter().zip(ctx.pairs) {
             area += tri_area(t) + 4.0 * EPS * magnitude(t) * perimeter(t);
             grown.clear();
-            shrunk.clear();
-            for p in ps {
-                let q = centre(p.x, p.y);
-                grown.push(Circle {
-                    q,
-                    rho: p.r + self.tol,
-                });
-                let rs = p.r - self.tol;
-                if rs > 0.0 {
-                    shrunk.push(Circle { q, rho: rs });
-                }
-            }
+            grown.extend(ps.iter().map(|p| Circle {
+                q: centre(p.x, p.y),
+                rho: p.r + self.tol,
+            }));
             idx.clear();
             idx.extend(0..grown.len() as u32);
+            // The lower side with the discs grown by tol, the upper with them shrunk by tol.
             cell_minus_discs(
                 t,
                 &grown,
                 &idx,
                 depth,
                 self.tol,
-                Side::Lower,
                 &mut pool,
                 &mut scratch,
-                &mut low,
-            );
-            idx.clear();
-            idx.extend(0..shrunk.len() as u32);
-            let up_depth = depth.saturating_sub(UPPER_DEPTH_SAVING);
-            cell_minus_discs(
-                t,
-                &shrunk,
-                &idx,
-                up_depth,
-                self.tol,
-                Side::Upper,
-                &mut pool,
-                &mut scratch,
-                &mut up,
+                &mut acc,
             );
         }
-        let lower = ((low.lower - low.err) * (1.0 - 2.0 * low.terms as f64 * EPS)).max(0.0);
-        let upper = (up.upper + up.err) * (1.0 + 2.0 * up.terms as f64 * EPS);
+        let lower = ((acc.lower - acc.err) * (1.0 - 2.0 * acc.terms as f64 * EPS)).max(0.0);
+        let upper = (acc.upper + acc.err) * (1.0 + 2.0 * acc.terms as f64 * EPS);
         let circles: Vec<SweptCircle> = ctx
             .all
             .iter()
@@ -944,8 +942,8 @@ mod tests {
             let k = discs.len();
             let idx: Vec<u32> = (0..k as u32).collect();
             let mut scratch = Scratch::default();
-            let (hi, e_hi) = power_pieces_area(&t, &discs, &idx, Side::Lower, &mut scratch);
-            let (lo, e_lo) = power_pieces_area(&t, &discs, &idx, Side::Upper, &mut scratch);
+            let (hi, lo, e) = power_pieces_area(&t, &discs, &idx, &mut scratch);
+            let (e_hi, e_lo) = (e, e);
             // Grid count of the union in the triangle, relative to the first vertex.
             let n = 1200;
             let (mut inside, mut count) = (0usize, 0usize);
@@ -974,58 +972,160 @@ mod tests {
             assert!(lo - e_lo <= hi + e_hi, "{case}: {lo} {hi}");
             assert!(hi + e_hi >= grid - slack, "{case} k {k}: {hi} < {grid}");
             assert!(lo - e_lo <= grid + slack, "{case} k {k}: {lo} > {grid}");
-            assert!(hi - lo < 1e-6, "{case} k {k}: {lo} {hi}");
+            // `covers - within` is the strips (`mu / d` times a piece's diameter per line that
+            // bounds it; `mu` grows with the coordinates' magnitude: about 1.2e-6 in all at 1e6
+            // with 12 discs and their copies) and the growth of a disc that absorbed a nearly
+            // concentric copy (about 7e-9 for the copies 3e-9 away).
+            let close = if off > 0.0 { 4e-6 } else { 1e-7 };
+            assert!(hi - lo < close, "{case} k {k}: {lo} {hi}");
             assert!(count > 0);
         }
+    }
+
+    /// Two unit discs whose centres are 1 apart.
+    const TWO_DISCS: [Circle; 2] = [
+        Circle {
+            q: [-0.5, 0.0],
+            rho: 1.0,
+        },
+        Circle {
+            q: [0.5, 0.0],
+            rho: 1.0,
+        },
+    ];
+
+    /// Bounds on the free area of the square `[-3, 3]^2` (two triangles) minus `discs[idx]`:
+    /// the lower side for the discs, the upper for them shrunk by `2 tol`.
+    fn square_free(discs: &[Circle], idx: &[u32], depth: u32, tol: f64) -> (f64, f64) {
+        let sq = [
+            [[-3.0, -3.0], [3.0, -3.0], [3.0, 3.0]],
+            [[-3.0, -3.0], [3.0, 3.0], [-3.0, 3.0]],
+        ];
+        let mut acc = Acc::default();
+        let mut scratch = Scratch::default();
+        let mut pool = vec![Vec::new(); depth as usize + 1];
+        for t in &sq {
+            cell_minus_discs(t, discs, idx, depth, tol, &mut pool, &mut scratch, &mut acc);
+        }
+        (acc.lower - acc.err, acc.upper + acc.err)
     }
 
     /// A square of two triangles minus two overlapping discs: the bounds contain the exact
     /// area (lens formula) and close in with depth.
     #[test]
     fn two_discs_bounds_contain_the_exact_area_and_converge() {
-        let sq = [
-            [[-3.0, -3.0], [3.0, -3.0], [3.0, 3.0]],
-            [[-3.0, -3.0], [3.0, 3.0], [-3.0, 3.0]],
-        ];
-        let discs = [
-            Circle {
-                q: [-0.5, 0.0],
-                rho: 1.0,
-            },
-            Circle {
-                q: [0.5, 0.0],
-                rho: 1.0,
-            },
-        ];
+        let discs = TWO_DISCS;
         // Union of two unit discs at distance 1: 2 pi - lens, lens = 2 acos(1/2) - sqrt(3)/2.
         let lens = 2.0 * (0.5f64).acos() - 0.75f64.sqrt();
         let exact = 36.0 - (2.0 * PI - lens);
         let mut last = (0.0, f64::INFINITY);
         for depth in [0, 2, 4, 6, 8] {
-            let (mut low, mut up) = (Acc::default(), Acc::default());
-            let mut scratch = Scratch::default();
-            for t in &sq {
-                let mut pool = vec![Vec::new(); depth as usize + 1];
-                for (side, acc) in [(Side::Lower, &mut low), (Side::Upper, &mut up)] {
-                    cell_minus_discs(
-                        t,
-                        &discs,
-                        &[0, 1],
-                        depth,
-                        1e-12,
-                        side,
-                        &mut pool,
-                        &mut scratch,
-                        acc,
-                    );
-                }
-            }
-            let (lo, hi) = (low.lower - low.err, up.upper + up.err);
+            // The upper side is for the discs shrunk by 2 tol: a larger free area still.
+            let (lo, hi) = square_free(&discs, &[0, 1], depth, 1e-12);
             assert!(lo <= exact && exact <= hi, "{depth}: {lo} {exact} {hi}");
             assert!(lo >= last.0 - 1e-10 && hi <= last.1 + 1e-10, "{depth}");
             last = (lo, hi);
         }
         assert!(last.1 - last.0 < 1e-3, "{last:?}");
+    }
+
+    /// Union area of two discs of radius `r` whose centres are `d <= 2 r` apart.
+    fn two_disc_union(r: f64, d: f64) -> f64 {
+        let lens = 2.0 * r * r * (d / (2.0 * r)).acos() - 0.5 * d * (4.0 * r * r - d * d).sqrt();
+        2.0 * PI * r * r - lens
+    }
+
+    /// The two sides of power clipping against closed-form unions inside a large triangle, at
+    /// the origin and far from it: two unit discs 1 apart, a disc and a copy `3e-9` away (its
+    /// nearly concentric merge grows the larger disc, which `within` must give back), and a
+    /// disc with a smaller concentric copy.
+    #[test]
+    fn power_pieces_contain_closed_form_unions() {
+        for off in [0.0, 1e3, 1e6] {
+            let t = [
+                [off - 9.0, off - 6.0],
+                [off + 9.0, off - 6.0],
+                [off, off + 9.0],
+            ];
+            let c = |x: f64, rho: f64| Circle {
+                q: [off + x, off + 0.5],
+                rho,
+            };
+            let d = 3e-9;
+            // 2 pi - lens(d) = pi + 2 d - d^3 / 12 + ..., to far below the margins.
+            let cases = [
+                (vec![c(-0.5, 1.0), c(0.5, 1.0)], two_disc_union(1.0, 1.0)),
+                (vec![c(0.0, 1.0), c(d, 1.0)], PI + 2.0 * d),
+                (vec![c(0.0, 1.0), c(0.0, 0.999)], PI),
+            ];
+            for (n, (discs, exact)) in cases.iter().enumerate() {
+                let mut scratch = Scratch::default();
+                let (covers, within, err) = power_pieces_area(&t, discs, &[0, 1], &mut scratch);
+                assert!(
+                    within - err <= *exact && *exact <= covers + err,
+                    "off {off} case {n}: {within} - {err} <= {exact} <= {covers}"
+                );
+                // The strips' bound grows with `mu`, so with the coordinates' magnitude.
+                let close = 1e-7 + 1e-11 * off;
+                assert!(
+                    covers - within < close,
+                    "off {off} case {n}: {within} {covers}"
+                );
+            }
+        }
+    }
+
+    /// The upper side of `cell_minus_discs` is for the discs shrunk by `2 tol`: with a large
+    /// `tol` it must still reach the free area the shrunk discs leave (closed form), and the
+    /// lower side stay below the one the discs leave, for cells measured whole, by power
+    /// clipping, subdivided, and inside one disc.
+    #[test]
+    fn cell_bounds_hold_for_the_discs_shrunk_by_twice_the_tolerance() {
+        let tol = 1e-3;
+        let discs = TWO_DISCS;
+        let free = 36.0 - two_disc_union(1.0, 1.0);
+        let free_shrunk = 36.0 - two_disc_union(1.0 - 2.0 * tol, 1.0);
+        for depth in [0, 3, 6] {
+            let (lo, hi) = square_free(&discs, &[0, 1], depth, tol);
+            assert!(lo <= free, "{depth}: {lo} > {free}");
+            assert!(hi >= free_shrunk, "{depth}: {hi} < {free_shrunk}");
+        }
+        // One disc (closed form per cell), and 40 concentric ones at the depth limit (more
+        // than POWER_CLIP_MAX: the largest single disc bounds the union from below).
+        let unit = |rho: f64| Circle { q: [0.2, 0.1], rho };
+        let nested: Vec<Circle> = (0..40).map(|i| unit(1.0 - 1e-4 * i as f64)).collect();
+        let idx: Vec<u32> = (0..40).collect();
+        for (discs, idx) in [(&nested[..1], &idx[..1]), (&nested[..], &idx[..])] {
+            let (lo, hi) = square_free(discs, idx, 0, tol);
+            assert!(lo <= 36.0 - PI, "{} discs: {lo}", discs.len());
+            let free_shrunk = 36.0 - PI * (1.0 - 2.0 * tol).powi(2);
+            assert!(
+                hi >= free_shrunk,
+                "{} discs: {hi} < {free_shrunk}",
+                discs.len()
+            );
+        }
+        // One cell inside a disc: nothing free below, the annulus above.
+        let inner = [[-0.1, -0.1], [0.1, -0.1], [0.0, 0.1]];
+        let one = [Circle {
+            q: [0.0, 0.0],
+            rho: 0.02f64.sqrt() + 1.5 * tol,
+        }];
+        let mut acc = Acc::default();
+        let mut pool = vec![Vec::new(); 1];
+        cell_minus_discs(
+            &inner,
+            &one,
+            &[0],
+            0,
+            tol,
+            &mut pool,
+            &mut Scratch::default(),
+            &mut acc,
+        );
+        assert_eq!(acc.lower, 0.0);
+        // The shrunk disc (radius sqrt(0.02) - tol / 2) leaves the corners free.
+        assert!(acc.upper > 0.0, "{acc:?}");
     }
 
     /// `pairs_near` must return every obstacle-object pair whose grown collision disc, at some
@@ -1199,22 +1299,21 @@ mod tests {
                 })
                 .collect()
         };
-        let free_area = |d: &[Circle], side: Side| {
+        // Lower and upper bounds on the free area; the upper one is for the discs shrunk by
+        // 2 tol, which only makes the references below a hair more lenient.
+        let free_area = |d: &[Circle]| {
             let idx: Vec<u32> = (0..d.len() as u32).collect();
             let mut acc = Acc::default();
             let mut pool = vec![Vec::new(); 8];
             let mut scratch = Scratch::default();
             for t in &tris {
-                cell_minus_discs(t, d, &idx, 7, tol, side, &mut pool, &mut scratch, &mut acc);
+                cell_minus_discs(t, d, &idx, 7, tol, &mut pool, &mut scratch, &mut acc);
             }
-            match side {
-                Side::Lower => acc.lower - acc.err,
-                Side::Upper => acc.upper + acc.err,
-            }
+            (acc.lower - acc.err, acc.upper + acc.err)
         };
         let psi = sl.lo + 0.5 * sl.width();
         let at_psi = discs(psi, 0.0, 0.0);
-        let free_psi = free_area(&at_psi, Side::Lower);
+        let free_psi = free_area(&at_psi).0;
         let n = 512;
         let hw = 0.5 * w / n as f64;
         let (mut both, mut either) = (0.0, 0.0);
@@ -1223,8 +1322,8 @@ mod tests {
             // Free at both: the union of the discs at psi and the shrunk ones at theta.
             let mut u = at_psi.clone();
             u.extend(discs(t, -1.0, hw));
-            let both_hi = free_area(&u, Side::Upper);
-            let theta_lo = free_area(&discs(t, 1.0, hw), Side::Lower);
+            let both_hi = free_area(&u).1;
+            let theta_lo = free_area(&discs(t, 1.0, hw)).0;
             both += 2.0 * hw * both_hi;
             either += 2.0 * hw * (free_psi + theta_lo - both_hi);
         }
