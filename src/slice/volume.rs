@@ -503,6 +503,7 @@ fn cell_minus_discs(
     let per = perimeter(t);
     // What shrinking one disc frees in the cell, rounded up.
     let annulus = 2.0 * tol * per * (1.0 + 1e-9);
+    let (lo, hi) = super::graph::tri_box(t);
     let (mine, rest) = pool.split_first_mut().expect("a scratch list per depth");
     let mut touching = std::mem::take(mine);
     touching.clear();
@@ -527,9 +528,15 @@ fn cell_minus_discs(
             *mine = touching;
             return;
         }
-        // The centroid inside the disc: it touches the cell; otherwise measure.
+        // The centroid inside the disc: it touches the cell; otherwise measure, first to the
+        // cell's bounding box (no farther than the cell).
         let near = d.rho + tol;
-        if dc2 < d.rho * d.rho || point_triangle_distance2(t, d.q) < near * near {
+        let touches = dc2 < d.rho * d.rho || {
+            let gx = (lo[0] - d.q[0]).max(d.q[0] - hi[0]).max(0.0);
+            let gy = (lo[1] - d.q[1]).max(d.q[1] - hi[1]).max(0.0);
+            gx * gx + gy * gy < near * near && point_triangle_distance2(t, d.q) < near * near
+        };
+        if touches {
             touching.push(k);
         }
     }
@@ -589,16 +596,19 @@ impl VolumeGeometry<'_> {
     /// Per triangle of `tris`, every obstacle-object pair whose collision disc may touch it in
     /// some sub-interval of `sl`. `arms` holds, per object disc, `Rot(mid) Y` and the lever
     /// `|Y|` ([`Self::arms`]). The obstacles near the triangles are binned once
-    /// ([`PointBins`]); each triangle then tests those of the cells its reach meets.
+    /// ([`PointBins`]); each triangle then tests those of the cells its reach meets. Also
+    /// returns the union of the lists, each pair once (the collision discs whose boundaries
+    /// may sweep).
     fn pairs_near(
         &self,
         tris: &[[[f64; 2]; 3]],
         sl: &SliceInterval,
         arms: &[Arm],
-    ) -> Vec<Vec<Pair>> {
+    ) -> (Vec<Vec<Pair>>, Vec<Pair>) {
         let mut out = vec![Vec::new(); tris.len()];
+        let mut all = Vec::new();
         if tris.is_empty() || self.object.is_empty() {
-            return out;
+            return (out, all);
         }
         let w = sl.width();
         let r_max = self.ball.max_obstacle_radius();
@@ -638,6 +648,8 @@ impl VolumeGeometry<'_> {
             .collect();
         let e_max = reach.iter().copied().fold(0.0, f64::max);
         let bins = PointBins::new(&centres, e_max);
+        // Per object disc and near obstacle, whether the pair is in `all` yet.
+        let mut seen = vec![false; near.len() * self.object.len()];
         for (t, pairs) in tris.iter().zip(&mut out) {
             for (obj, ((d, arm), &e)) in self.object.iter().zip(arms).zip(&reach).enumerate() {
                 let moved = t.map(|v| [v[0] + arm.rot[0], v[1] + arm.rot[1]]);
@@ -646,22 +658,29 @@ impl VolumeGeometry<'_> {
                 let (qlo, qhi) = ([a[0] - pad, a[1] - pad], [b[0] + pad, b[1] + pad]);
                 for i in bins.in_box(qlo, qhi) {
                     let c = centres[i as usize];
-                    if point_triangle_distance2(&moved, c) > e * e {
+                    // Outside the padded box is farther than the reach (and a cheap test).
+                    let in_box = (0..2).all(|k| qlo[k] <= c[k] && c[k] <= qhi[k]);
+                    if !in_box || point_triangle_distance2(&moved, c) > e * e {
                         continue;
                     }
                     let k = near[i as usize];
-                    let o = obstacles[k];
-                    pairs.push(Pair {
+                    let pair = Pair {
                         x: c,
                         y: [d.x, d.y],
-                        r: d.r + o.r,
+                        r: d.r + obstacles[k].r,
                         obj: obj as u32,
                         ob: k as u32,
-                    });
+                    };
+                    pairs.push(pair);
+                    let first = &mut seen[obj * near.len() + i as usize];
+                    if !*first {
+                        *first = true;
+                        all.push(pair);
+                    }
                 }
             }
         }
-        out
+        (out, all)
     }
 
     /// Per object disc, its offset `Rot(mid) Y` at the slice's middle and its lever `|Y|`.
@@ -689,12 +708,7 @@ impl VolumeGeometry<'_> {
     ) -> SliceVolume {
         let tris: Vec<[[f64; 2]; 3]> = tris.map(|t| t.p).collect();
         let arms = self.arms(sl);
-        let pairs = self.pairs_near(&tris, sl, &arms);
-        // Every pair near some triangle, once: the collision discs whose boundaries may sweep.
-        let mut all: Vec<Pair> = pairs.iter().flatten().copied().collect();
-        let key = |p: &Pair| (p.obj, p.ob);
-        all.sort_unstable_by_key(key);
-        all.dedup_by_key(|p| key(p));
+        let (pairs, all) = self.pairs_near(&tris, sl, &arms);
         let ctx = SliceCtx {
             sl,
             tris: &tris,
@@ -1195,8 +1209,12 @@ mod tests {
                     })
                 })
                 .collect();
-            let mut found = geo.pairs_near(&tris, &sl, &arms);
-            found[0] = geo.pairs_near(&tris[..1], &sl, &arms).remove(0);
+            let (mut found, all) = geo.pairs_near(&tris, &sl, &arms);
+            let union: std::collections::BTreeSet<(u32, u32)> =
+                found.iter().flatten().map(|p| (p.obj, p.ob)).collect();
+            assert_eq!(all.len(), union.len(), "each pair once");
+            assert!(all.iter().all(|p| union.contains(&(p.obj, p.ob))));
+            found[0] = geo.pairs_near(&tris[..1], &sl, &arms).0.remove(0);
             for (t, pairs) in tris.iter().zip(&found) {
                 let t = *t;
                 let got: std::collections::BTreeSet<[u64; 4]> = pairs
