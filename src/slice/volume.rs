@@ -658,9 +658,16 @@ impl VolumeGeometry<'_> {
                 let (qlo, qhi) = ([a[0] - pad, a[1] - pad], [b[0] + pad, b[1] + pad]);
                 for i in bins.in_box(qlo, qhi) {
                     let c = centres[i as usize];
-                    // Outside the padded box is farther than the reach (and a cheap test).
+                    // Outside the padded box is farther than the reach (and a cheap test);
+                    // within reach of a vertex is within reach of the triangle.
                     let in_box = (0..2).all(|k| qlo[k] <= c[k] && c[k] <= qhi[k]);
-                    if !in_box || point_triangle_distance2(&moved, c) > e * e {
+                    let e2 = e * e;
+                    let near_vertex = || {
+                        moved
+                            .iter()
+                            .any(|v| (v[0] - c[0]).powi(2) + (v[1] - c[1]).powi(2) <= e2)
+                    };
+                    if !in_box || !(near_vertex() || point_triangle_distance2(&moved, c) <= e2) {
                         continue;
                     }
                     let k = near[i as usize];
