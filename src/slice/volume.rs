@@ -556,18 +556,33 @@ fn cell_minus_discs(
         acc.err += err + own_err;
         acc.terms += 3 + 2 * touching.len() as u64;
     } else if touching.len() == 1 || depth == 0 {
-        // Exact with one disc; with more, the union's area in the cell lies between the
-        // largest single disc's and the sum of all (Bonferroni).
-        let (mut sum, mut max, mut err) = (0.0, 0.0f64, own_err);
-        for &k in &touching {
+        // Exact with one disc; with more, the union's area in the cell lies between any
+        // single disc's (the one of lowest power at the centroid, the deepest) and the sum of
+        // all (Bonferroni). Once the sum reaches the cell's area the lower bound is 0 whatever
+        // the rest, so the sum stops there.
+        let power = |k: u32| {
+            let d = discs[k as usize];
+            (d.q[0] - c[0]).powi(2) + (d.q[1] - c[1]).powi(2) - d.rho * d.rho
+        };
+        let best = touching
+            .iter()
+            .copied()
+            .min_by(|&a, &b| power(a).total_cmp(&power(b)))
+            .expect("a touching disc");
+        let d = discs[best as usize];
+        let (one, e) = triangle_disc_area(t, d.q, d.rho);
+        let (mut sum, mut err) = (one, own_err + e);
+        for &k in touching.iter().filter(|&&k| k != best) {
+            if sum >= area {
+                break;
+            }
             let d = discs[k as usize];
             let (a, e) = triangle_disc_area(t, d.q, d.rho);
             sum += a;
-            max = max.max(a);
             err += e;
         }
         acc.lower += (area - sum).max(0.0);
-        acc.upper += (area - max + annulus).min(area);
+        acc.upper += (area - one + annulus).min(area);
         acc.err += err;
         acc.terms += 3 + 2 * touching.len() as u64;
     } else {
