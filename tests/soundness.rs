@@ -1706,20 +1706,27 @@ fn points_of_free_triangles_are_located_in_their_own_component() {
 /// centre (arcs of 130, 130 and 100 degrees, turned), and an object disc of radius 0.47 at its
 /// reference point (no shrink): collision radius 0.97. The pocket centres come back too.
 fn pocket_field(dist: f64) -> (Scene, Vec<[f64; 2]>) {
+    pocket_field_at(1.0, dist)
+}
+
+/// [`pocket_field`] with every length but `dist` times `scale` (collision radius
+/// `0.97 scale`, `dist` absolute).
+fn pocket_field_at(scale: f64, dist: f64) -> (Scene, Vec<[f64; 2]>) {
     let mut obstacles = Vec::new();
     let mut centres = Vec::new();
     for i in 0..4 {
         for j in 0..3 {
-            let (cx, cy) = (10.0 * i as f64, 10.0 * j as f64);
+            let (cx, cy) = (10.0 * scale * i as f64, 10.0 * scale * j as f64);
             let turn = 0.7 * (3 * i + j) as f64;
             for (k, arc) in [0.0f64, 130.0, 260.0].into_iter().enumerate() {
                 let a = turn + arc.to_radians() + 0.01 * k as f64;
-                obstacles.push(Disc::new(cx + dist * a.cos(), cy + dist * a.sin(), 0.5));
+                let r = 0.5 * scale;
+                obstacles.push(Disc::new(cx + dist * a.cos(), cy + dist * a.sin(), r));
             }
             centres.push([cx, cy]);
         }
     }
-    let object = vec![Disc::new(0.0, 0.0, 0.47)];
+    let object = vec![Disc::new(0.0, 0.0, 0.47 * scale)];
     let probes: Vec<Pose> = centres.iter().map(|c| Pose::new(c[0], c[1], 0.0)).collect();
     (
         disc_scene("tol-pockets", obstacles, object, &probes),
@@ -1760,15 +1767,19 @@ fn assert_pockets_kept_in(
 #[test]
 fn pockets_free_by_less_than_the_tolerance_or_right_angled_are_kept() {
     // Circumradius 0.97 + tol / 2: free, but by less than the tolerance, so no witness is
-    // found; the pocket has a triangle that may hold a free point and must stay.
-    let (first, _) = pocket_field(1.0);
-    let tol = build_slice_solution(&first, &params(&[("slices", "2")]), 1)
-        .unwrap()
-        .tolerance();
-    let (scene, centres) = pocket_field(0.97 + 0.5 * tol);
-    let sol = assert_pockets_kept("tolerance pockets", &scene, &centres);
-    let ratio = 0.5 * tol / sol.tolerance();
-    assert!(ratio > 0.4 && ratio < 0.6, "{ratio}");
+    // found; the pocket has a triangle that may hold a free point and must stay. Also a
+    // quarter as large, where twice a triangle's area (the `o` of the circumradius formula)
+    // is below 1, so a slip that mixes `o` and `o^2` shows.
+    for scale in [1.0, 0.25] {
+        let (first, _) = pocket_field_at(scale, scale);
+        let tol = build_slice_solution(&first, &params(&[("slices", "2")]), 1)
+            .unwrap()
+            .tolerance();
+        let (scene, centres) = pocket_field_at(scale, 0.97 * scale + 0.5 * tol);
+        let sol = assert_pockets_kept("tolerance pockets", &scene, &centres);
+        let ratio = 0.5 * tol / sol.tolerance();
+        assert!(ratio > 0.4 && ratio < 0.6, "scale {scale}: {ratio}");
+    }
     // Free by 2e-10 (relative 2e-10, far below the tolerance): the maybe-free test's relative
     // slack must lean towards keeping (circumradius^2 against rad^2 (1 - 1e-9)).
     let (scene, centres) = pocket_field(0.97 + 2e-10);
@@ -1914,6 +1925,12 @@ fn motion_bounds_hold_and_are_attained_by_a_pure_rotation() {
                 );
             }
         }
+        // The linear form takes the shorter turn too (a longer one is sound but loose).
+        let shift = (b.x - a.x).hypot(b.y - a.y);
+        assert!(
+            (linear - (shift + rho * turn.abs())).abs() <= 1e-9 * (1.0 + linear),
+            "{case}: {a:?} -> {b:?}: linear bound {linear}, shorter turn {turn}"
+        );
         let chord = rotation_displacement(turn, rho);
         assert!(
             (chord - 2.0 * (0.5 * turn).sin().abs() * rho).abs() <= 1e-12 * rho,
