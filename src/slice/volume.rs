@@ -46,7 +46,8 @@
 //! the computed pieces cover the exact ones (the lower bound), and the upper bound takes back
 //! what the covering pieces may add: the strips between moved and exact lines. Cells still
 //! touched by more discs at the depth limit count the area minus the sum of the discs' areas
-//! for the lower and minus the largest for the upper bound (Bonferroni). One pass gives both
+//! for the lower and minus one disc's (the deepest at the centroid) for the upper bound
+//! (Bonferroni). One pass gives both
 //! bounds (before issue 16's third pass, the upper bound had a pass of its own). Interior
 //! cells resolve at once and cells near the union's boundary once few discs are left, so the
 //! work grows with the boundary, not with the region's area.
