@@ -1519,7 +1519,16 @@ fn mccarthy_cover_test_keeps_its_margin_near_a_vertex() {
         ),
     ];
     let dist2 = |q: &[f64; 3], x: &[f64; 3]| (0..3).map(|a| (q[a] - x[a]).powi(2)).sum::<f64>();
-    for (i, (xs, rs, p)) in cases.iter().enumerate() {
+    // Also 1000 times larger and smaller: the margin scales with `D^2`.
+    let scaled = cases.iter().flat_map(|(xs, rs, p)| {
+        [1.0, 1e3, 1e-3].map(|s: f64| {
+            let xs: Vec<[f64; 3]> = xs.iter().map(|x| x.map(|c| s * c)).collect();
+            let rs: Vec<f64> = rs.iter().map(|r| s * r).collect();
+            (xs, rs, p.map(|c| s * c))
+        })
+    });
+    for (i, (xs, rs, p)) in scaled.enumerate() {
+        let (xs, rs, p) = (&xs[..], &rs[..], &p);
         let d2 = xs
             .iter()
             .flat_map(|a| xs.iter().map(move |b| dist2(a, b)))
