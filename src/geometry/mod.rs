@@ -84,6 +84,14 @@ pub fn barycentric_grid(t: [[f64; 2]; 3], n: usize) -> impl Iterator<Item = [f64
     })
 }
 
+/// Squared distance from `p` to the closed box `[lo, hi]` (0 inside): no more than the
+/// distance to anything the box holds.
+pub fn point_box_distance2(lo: [f64; 2], hi: [f64; 2], p: [f64; 2]) -> f64 {
+    let gx = (lo[0] - p[0]).max(p[0] - hi[0]).max(0.0);
+    let gy = (lo[1] - p[1]).max(p[1] - hi[1]).max(0.0);
+    gx * gx + gy * gy
+}
+
 /// Squared distance from `p` to the closed triangle `t` (0 inside).
 pub fn point_triangle_distance2(t: &[[f64; 2]; 3], p: [f64; 2]) -> f64 {
     let cross =

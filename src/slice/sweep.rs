@@ -31,7 +31,7 @@
 
 use super::volume::{point_near_triangles, Arm, TriangleIndex};
 use crate::collision::BallModel;
-use crate::geometry::{Disc, PointBins, P2};
+use crate::geometry::{point_box_distance2, Disc, PointBins, P2};
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 /// One collision disc at `psi`: centre `q`, radius `rho`, of object disc `group`, with the
@@ -294,9 +294,7 @@ pub(super) fn band(
                 continue;
             }
             let rl = cb.rho - h * ga.lever - tol;
-            let gx = (bb[0][0] - cb.q[0]).max(cb.q[0] - bb[1][0]).max(0.0);
-            let gy = (bb[0][1] - cb.q[1]).max(cb.q[1] - bb[1][1]).max(0.0);
-            if gx * gx + gy * gy >= rl * rl {
+            if point_box_distance2(bb[0], bb[1], cb.q) >= rl * rl {
                 continue;
             }
             let lb = groups[cb.group as usize].lever;

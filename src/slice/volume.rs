@@ -78,7 +78,7 @@ use super::cells::FreeTriangle;
 use super::partition::SliceInterval;
 use super::sweep::{band, BandScratch, BoundaryArcs, SweptCircle};
 use crate::collision::BallModel;
-use crate::geometry::{point_triangle_distance2, Disc, PointBins};
+use crate::geometry::{point_box_distance2, point_triangle_distance2, Disc, PointBins};
 use rstar::primitives::{GeomWithData, Rectangle};
 use rstar::{RTree, AABB};
 
@@ -532,11 +532,9 @@ fn cell_minus_discs(
         // The centroid inside the disc: it touches the cell; otherwise measure, first to the
         // cell's bounding box (no farther than the cell).
         let near = d.rho + tol;
-        let touches = dc2 < d.rho * d.rho || {
-            let gx = (lo[0] - d.q[0]).max(d.q[0] - hi[0]).max(0.0);
-            let gy = (lo[1] - d.q[1]).max(d.q[1] - hi[1]).max(0.0);
-            gx * gx + gy * gy < near * near && point_triangle_distance2(t, d.q) < near * near
-        };
+        let touches = dc2 < d.rho * d.rho
+            || (point_box_distance2(lo, hi, d.q) < near * near
+                && point_triangle_distance2(t, d.q) < near * near);
         if touches {
             touching.push(k);
         }
