@@ -982,6 +982,56 @@ fn cells_labels_hold_at_sampled_configurations() {
     assert_cells_labels(&bent, 0.1, 9, None);
 }
 
+/// The hull test behind skipped joins and cheap overlaps: `strictly_inside_convex` (a fan
+/// search from the first vertex) against the edge-by-edge test, on polygons of 3 to 30
+/// vertices, one with collinear vertices, at random points and at the vertices themselves.
+#[test]
+fn hull_fan_test_agrees_with_brute_force() {
+    use cagebench::geometry::{orient, P2};
+    use cagebench::slice::graph::strictly_inside_convex;
+    let left = |a: [f64; 2], b: [f64; 2], p: [f64; 2]| {
+        orient(
+            &P2::new(a[0], a[1]),
+            &P2::new(b[0], b[1]),
+            &P2::new(p[0], p[1]),
+        )
+    };
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+    let squares = vec![
+        [0.0, 0.0],
+        [1.0, 0.0],
+        [2.0, 0.0],
+        [2.0, 2.0],
+        [1.0, 2.0],
+        [0.0, 2.0],
+        [0.0, 1.0],
+    ];
+    for n in [3usize, 4, 5, 7, 30, 0] {
+        let h: Vec<[f64; 2]> = if n == 0 {
+            squares.clone()
+        } else {
+            (0..n)
+                .map(|k| {
+                    let a = std::f64::consts::TAU * k as f64 / n as f64;
+                    [3.0 * a.cos(), 2.0 * a.sin()]
+                })
+                .collect()
+        };
+        let mut inside = 0;
+        for _ in 0..4000 {
+            let p = if rng.random_range(0..4) == 0 {
+                h[rng.random_range(0..h.len())]
+            } else {
+                [rng.random_range(-3.5..3.5), rng.random_range(-2.5..2.5)]
+            };
+            let brute = (0..h.len()).all(|i| left(h[i], h[(i + 1) % h.len()], p) > 0.0);
+            assert_eq!(strictly_inside_convex(&h, p), brute, "{h:?} {p:?}");
+            inside += brute as usize;
+        }
+        assert!(inside > 200, "{n}: only {inside} points inside");
+    }
+}
+
 #[test]
 fn skipped_joins_and_hull_shortcuts_hold_at_sampled_points() {
     use cagebench::geometry::{orient, P2};
