@@ -38,7 +38,8 @@
 //! **Areas of a triangle minus a union of discs.** Each triangle is cut by longest-edge-free
 //! 4-way midpoint subdivision until a cell is free of every disc, inside one disc, or touched by
 //! at most [`POWER_CLIP_MAX`] discs (every other one farther from the cell than its radius +
-//! tol, an exact point-triangle distance). One disc is closed-form: the cell's area minus the
+//! tol, an exact point-triangle distance) that another touching disc does not dominate (lower
+//! power on the whole cell, so it holds the disc's part of the cell: [`undominated`]). One disc is closed-form: the cell's area minus the
 //! area of its intersection with the disc ([`triangle_disc_area`]). Two or more are measured by
 //! power cells ([`power_pieces_area`]): the radical lines of the touching discs cut the cell
 //! into pieces, one per disc, in which the union is that disc alone, so the union's area in the
@@ -250,6 +251,10 @@ fn sub_cells(t: &[[f64; 2]; 3]) -> [[[f64; 2]; 3]; 4] {
 /// Reused buffers of [`power_pieces_area`] (it runs for most cells near the union's boundary).
 #[derive(Default)]
 struct Scratch {
+    /// Per disc of a cell, its power (less `|x|^2`) at the three vertices ([`undominated`]).
+    pw: Vec<[f64; 3]>,
+    /// The discs [`undominated`] keeps.
+    kept: Vec<u32>,
     poly: Vec<[f64; 2]>,
     out: Vec<[f64; 2]>,
     rel: Vec<Circle>,
@@ -269,14 +274,22 @@ fn clip_half_plane(
     k: f64,
 ) -> (bool, f64) {
     let g = |x: [f64; 2]| 2.0 * (x[0] * w[0] + x[1] * w[1]) + k;
+    let (mut g_max, mut all_in) = (f64::NEG_INFINITY, true);
+    for &x in poly.iter() {
+        let v = g(x);
+        g_max = g_max.max(v);
+        all_in &= v <= 0.0;
+    }
+    if all_in {
+        // Every vertex is kept and no crossing computed: the polygon as it is.
+        return (false, g_max);
+    }
     out.clear();
     let n = poly.len();
     let mut cut = false;
-    let mut g_max = f64::NEG_INFINITY;
     for i in 0..n {
         let (c, d) = (poly[i], poly[(i + 1) % n]);
         let (gc, gd) = (g(c), g(d));
-        g_max = g_max.max(gc);
         if gc <= 0.0 {
             out.push(c);
         }
@@ -324,6 +337,82 @@ fn radical_margin(rel: &[Circle], x_max: f64, m: f64) -> f64 {
     2.0 * (32.0 * EPS * terms + coords)
 }
 
+/// The cell `t` and the discs `discs[touching]` (into `rel`) relative to the cell's centroid,
+/// the largest distance of a vertex from it (rounded up) and the magnitude `M` of every
+/// coordinate involved.
+fn relative(
+    t: &[[f64; 2]; 3],
+    discs: &[Circle],
+    touching: &[u32],
+    rel: &mut Vec<Circle>,
+) -> ([[f64; 2]; 3], f64, f64) {
+    let c = [
+        (t[0][0] + t[1][0] + t[2][0]) / 3.0,
+        (t[0][1] + t[1][1] + t[2][1]) / 3.0,
+    ];
+    let cell = t.map(|v| [v[0] - c[0], v[1] - c[1]]);
+    let x_max = cell
+        .iter()
+        .map(|v| (v[0] * v[0] + v[1] * v[1]).sqrt())
+        .fold(0.0, f64::max)
+        * (1.0 + 4.0 * EPS);
+    let mut m = magnitude(t).max(c[0].abs()).max(c[1].abs());
+    rel.clear();
+    rel.extend(touching.iter().map(|&k| {
+        let d = discs[k as usize];
+        m = m.max(d.q[0].abs()).max(d.q[1].abs());
+        Circle {
+            q: [d.q[0] - c[0], d.q[1] - c[1]],
+            rho: d.rho,
+        }
+    }));
+    (cell, x_max, m)
+}
+
+/// The discs of `touching` not dominated in the cell `t`, into `scratch.kept`: disc `j` goes
+/// when another disc `b` has `pow_j - pow_b > mu` at the three vertices (`mu` the margin of
+/// [`power_pieces_area`], twice a bound on the rounding of that difference in the cell).
+/// The difference is affine, so it is positive on the whole cell, where a point of `D_j`
+/// (`pow_j < 0`) then lies in `D_b`: the union in the cell is that of the kept discs. (A
+/// chain of such steps ends at a kept disc: each step strictly lowers the power at every
+/// vertex.) The candidates for `b` are the discs of lowest power at each vertex and at the
+/// centroid. What the kept discs shrunk by `2 tol` hold is part of what all of them hold, so
+/// the upper side's annuli may count the kept discs only.
+fn undominated(t: &[[f64; 2]; 3], discs: &[Circle], touching: &[u32], scratch: &mut Scratch) {
+    let (cell, x_max, m) = relative(t, discs, touching, &mut scratch.rel);
+    let mu = radical_margin(&scratch.rel, x_max, m);
+    let Scratch { pw, kept, rel, .. } = scratch;
+    // pow_j(x) - |x|^2 = (|q_j|^2 - rho_j^2) - 2 x . q_j, at each vertex.
+    pw.clear();
+    pw.extend(rel.iter().map(|d| {
+        let s = d.q[0] * d.q[0] + d.q[1] * d.q[1] - d.rho * d.rho;
+        cell.map(|v| s - 2.0 * (v[0] * d.q[0] + v[1] * d.q[1]))
+    }));
+    let lowest = |f: &dyn Fn(usize) -> f64| {
+        (0..rel.len())
+            .min_by(|&a, &b| f(a).total_cmp(&f(b)))
+            .expect("two or more discs")
+    };
+    let candidates = [
+        lowest(&|j| pw[j][0]),
+        lowest(&|j| pw[j][1]),
+        lowest(&|j| pw[j][2]),
+        lowest(&|j| {
+            let d = rel[j];
+            d.q[0] * d.q[0] + d.q[1] * d.q[1] - d.rho * d.rho
+        }),
+    ];
+    kept.clear();
+    for (j, &k) in touching.iter().enumerate() {
+        let dominated = candidates
+            .iter()
+            .any(|&b| b != j && (0..3).all(|v| pw[j][v] - pw[b][v] > mu));
+        if !dominated {
+            kept.push(k);
+        }
+    }
+}
+
 /// Bounds on the area of `cell ∩ union of discs[touching]`: `(covers, within, err)` with
 /// `within - err <= area <= covers + err`.
 ///
@@ -356,28 +445,9 @@ fn power_pieces_area(
     touching: &[u32],
     scratch: &mut Scratch,
 ) -> (f64, f64, f64) {
-    let c = [
-        (t[0][0] + t[1][0] + t[2][0]) / 3.0,
-        (t[0][1] + t[1][1] + t[2][1]) / 3.0,
-    ];
-    let cell = t.map(|v| [v[0] - c[0], v[1] - c[1]]);
-    let x_max = cell
-        .iter()
-        .map(|v| (v[0] * v[0] + v[1] * v[1]).sqrt())
-        .fold(0.0, f64::max)
-        * (1.0 + 4.0 * EPS);
-    let mut m = magnitude(t).max(c[0].abs()).max(c[1].abs());
+    let (cell, x_max, m) = relative(t, discs, touching, &mut scratch.rel);
     let per = perimeter(t);
-    let Scratch { poly, out, rel } = scratch;
-    rel.clear();
-    rel.extend(touching.iter().map(|&k| {
-        let d = discs[k as usize];
-        m = m.max(d.q[0].abs()).max(d.q[1].abs());
-        Circle {
-            q: [d.q[0] - c[0], d.q[1] - c[1]],
-            rho: d.rho,
-        }
-    }));
+    let Scratch { poly, out, rel, .. } = scratch;
     // Most dominant first (lowest power at the centroid): the pieces of dominated discs then
     // empty after a few cuts.
     rel.sort_unstable_by(|a, b| {
@@ -539,22 +609,29 @@ fn cell_minus_discs(
             touching.push(k);
         }
     }
+    // The discs that matter (the union in the cell is theirs); the sub-cells test all again.
+    if touching.len() > 1 {
+        undominated(t, discs, &touching, scratch);
+    } else {
+        scratch.kept.clone_from(&touching);
+    }
+    let kept = std::mem::take(&mut scratch.kept);
     let m = magnitude(t);
     let own_err = 4.0 * EPS * area + 2.0 * EPS * m * per;
-    let freed = annulus * touching.len() as f64;
-    if touching.is_empty() {
+    let freed = annulus * kept.len() as f64;
+    if kept.is_empty() {
         acc.lower += area;
         acc.upper += area;
         acc.err += own_err;
         acc.terms += 2;
-    } else if touching.len() > 1 && touching.len() <= POWER_CLIP_MAX {
+    } else if kept.len() > 1 && kept.len() <= POWER_CLIP_MAX {
         // A few discs: exact up to the margins, by power cells.
-        let (covers, within, err) = power_pieces_area(t, discs, &touching, scratch);
+        let (covers, within, err) = power_pieces_area(t, discs, &kept, scratch);
         acc.lower += (area - covers).max(0.0);
         acc.upper += (area - within + freed).min(area);
         acc.err += err + own_err;
-        acc.terms += 3 + 2 * touching.len() as u64;
-    } else if touching.len() == 1 || depth == 0 {
+        acc.terms += 3 + 2 * kept.len() as u64;
+    } else if kept.len() == 1 || depth == 0 {
         // Exact with one disc; with more, the union's area in the cell lies between any
         // single disc's (the one of lowest power at the centroid, the deepest) and the sum of
         // all (Bonferroni). Once the sum reaches the cell's area the lower bound is 0 whatever
@@ -563,7 +640,7 @@ fn cell_minus_discs(
             let d = discs[k as usize];
             (d.q[0] - c[0]).powi(2) + (d.q[1] - c[1]).powi(2) - d.rho * d.rho
         };
-        let best = touching
+        let best = kept
             .iter()
             .copied()
             .min_by(|&a, &b| power(a).total_cmp(&power(b)))
@@ -571,7 +648,7 @@ fn cell_minus_discs(
         let d = discs[best as usize];
         let (one, e) = triangle_disc_area(t, d.q, d.rho);
         let (mut sum, mut err) = (one, own_err + e);
-        for &k in touching.iter().filter(|&&k| k != best) {
+        for &k in kept.iter().filter(|&&k| k != best) {
             if sum >= area {
                 break;
             }
@@ -583,7 +660,7 @@ fn cell_minus_discs(
         acc.lower += (area - sum).max(0.0);
         acc.upper += (area - one + annulus).min(area);
         acc.err += err;
-        acc.terms += 3 + 2 * touching.len() as u64;
+        acc.terms += 3 + 2 * kept.len() as u64;
     } else {
         // The rounded midpoints tile the cell up to slivers along its edges.
         acc.err += 4.0 * EPS * m * per;
@@ -591,6 +668,7 @@ fn cell_minus_discs(
             cell_minus_discs(&s, discs, &touching, depth - 1, tol, rest, scratch, acc);
         }
     }
+    scratch.kept = kept;
     *mine = touching;
 }
 
@@ -1125,15 +1203,40 @@ mod tests {
             assert!(lo <= free, "{depth}: {lo} > {free}");
             assert!(hi >= free_shrunk, "{depth}: {hi} < {free_shrunk}");
         }
-        // One disc (closed form per cell), and 40 concentric ones at the depth limit (more
-        // than POWER_CLIP_MAX: the largest single disc bounds the union from below).
+        // One disc (closed form per cell); 40 concentric ones (the largest dominates the
+        // rest); and 40 unit discs with centres on a circle of radius `dr` (none dominates
+        // another in the square: more than POWER_CLIP_MAX at the depth limit, so one disc
+        // bounds the union from below). Their union lies between the discs of radius
+        // `1 -+ dr` about the circle's centre.
         let unit = |rho: f64| Circle { q: [0.2, 0.1], rho };
         let nested: Vec<Circle> = (0..40).map(|i| unit(1.0 - 1e-4 * i as f64)).collect();
+        let dr = 1e-3;
+        let ring: Vec<Circle> = (0..40)
+            .map(|i| {
+                let a = std::f64::consts::TAU * i as f64 / 40.0;
+                Circle {
+                    q: [0.2 + dr * a.cos(), 0.1 + dr * a.sin()],
+                    rho: 1.0,
+                }
+            })
+            .collect();
         let idx: Vec<u32> = (0..40).collect();
-        for (discs, idx) in [(&nested[..1], &idx[..1]), (&nested[..], &idx[..])] {
+        let mut scratch = Scratch::default();
+        undominated(
+            &[[-3.0, -3.0], [3.0, -3.0], [3.0, 3.0]],
+            &ring,
+            &idx,
+            &mut scratch,
+        );
+        assert_eq!(scratch.kept.len(), 40, "the ring's discs are all kept");
+        for (discs, idx, spread) in [
+            (&nested[..1], &idx[..1], 0.0),
+            (&nested[..], &idx[..], 0.0),
+            (&ring[..], &idx[..], dr),
+        ] {
             let (lo, hi) = square_free(discs, idx, 0, tol);
             assert!(lo <= 36.0 - PI, "{} discs: {lo}", discs.len());
-            let free_shrunk = 36.0 - PI * (1.0 - 2.0 * tol).powi(2);
+            let free_shrunk = 36.0 - PI * (1.0 - 2.0 * tol - spread).powi(2);
             assert!(
                 hi >= free_shrunk,
                 "{} discs: {hi} < {free_shrunk}",
@@ -1161,6 +1264,134 @@ mod tests {
         assert_eq!(acc.lower, 0.0);
         // The shrunk disc (radius sqrt(0.02) - tol / 2) leaves the corners free.
         assert!(acc.upper > 0.0, "{acc:?}");
+    }
+
+    /// `undominated` leaves out only discs whose part in the cell another kept disc holds:
+    /// random discs about random triangles, at the origin and far from it, every sampled point
+    /// of a left-out disc in the triangle lies in a kept disc. Both outcomes must occur.
+    #[test]
+    fn left_out_discs_lie_in_the_kept_ones_in_the_cell() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
+        let (mut gone, mut kept) = (0, 0);
+        for case in 0..60 {
+            let off = [0.0, 1e3, 1e6][case % 3];
+            let mut v = || {
+                [
+                    off + rng.random_range(0.0..3.0),
+                    off + rng.random_range(0.0..3.0),
+                ]
+            };
+            let t = [v(), v(), v()];
+            if tri_area(&t) < 0.2 {
+                continue;
+            }
+            let k = rng.random_range(2..60);
+            let discs: Vec<Circle> = (0..k)
+                .map(|_| Circle {
+                    q: [
+                        off + rng.random_range(-1.0..4.0),
+                        off + rng.random_range(-1.0..4.0),
+                    ],
+                    rho: if case % 2 == 0 {
+                        1.0
+                    } else {
+                        rng.random_range(0.2..2.0)
+                    },
+                })
+                .collect();
+            let idx: Vec<u32> = (0..k as u32).collect();
+            let mut scratch = Scratch::default();
+            undominated(&t, &discs, &idx, &mut scratch);
+            let keep = &scratch.kept;
+            assert!(!keep.is_empty());
+            kept += keep.len();
+            let (lo, hi) = super::super::graph::tri_box(&t);
+            for j in idx.iter().filter(|j| !keep.contains(j)) {
+                gone += 1;
+                let d = discs[*j as usize];
+                let n = 40;
+                for a in 0..=n {
+                    for b in 0..=n {
+                        let p = [
+                            lo[0] + (hi[0] - lo[0]) * a as f64 / n as f64,
+                            lo[1] + (hi[1] - lo[1]) * b as f64 / n as f64,
+                        ];
+                        let inside = |c: &Circle, slack: f64| {
+                            (p[0] - c.q[0]).powi(2) + (p[1] - c.q[1]).powi(2)
+                                < c.rho * c.rho + slack
+                        };
+                        if point_triangle_distance2(&t, p) > 0.0 || !inside(&d, 0.0) {
+                            continue;
+                        }
+                        assert!(
+                            keep.iter().any(|&b| inside(&discs[b as usize], 1e-9)),
+                            "case {case}: {p:?} of disc {j} is in no kept disc"
+                        );
+                    }
+                }
+            }
+        }
+        assert!(gone > 200 && kept > 200, "{gone} left out, {kept} kept");
+    }
+
+    /// `cell_minus_discs` with many discs (most dominated in most cells, some cells still
+    /// touched by more than POWER_CLIP_MAX) against a grid count of the free area: the lower
+    /// bound below it, the upper above it, at depths 0 and 3.
+    #[test]
+    fn cell_bounds_with_many_discs_contain_a_grid_count() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(23);
+        let t = [[0.0, 0.0], [4.0, 0.5], [1.0, 3.5]];
+        for case in 0..6 {
+            let k = [40usize, 60, 90][case % 3];
+            let discs: Vec<Circle> = (0..k)
+                .map(|_| Circle {
+                    q: [rng.random_range(-0.5..4.5), rng.random_range(-0.5..4.0)],
+                    rho: rng.random_range(0.1..0.6),
+                })
+                .collect();
+            let n = 700;
+            let mut free = 0usize;
+            for i in 0..n {
+                for j in 0..n {
+                    let p = [
+                        (i as f64 + 0.5) * 4.0 / n as f64,
+                        (j as f64 + 0.5) * 3.5 / n as f64,
+                    ];
+                    if point_triangle_distance2(&t, p) == 0.0
+                        && !discs.iter().any(|d| {
+                            (p[0] - d.q[0]).powi(2) + (p[1] - d.q[1]).powi(2) < d.rho * d.rho
+                        })
+                    {
+                        free += 1;
+                    }
+                }
+            }
+            let grid = free as f64 * 14.0 / (n * n) as f64;
+            let slack = 0.01 * tri_area(&t);
+            let idx: Vec<u32> = (0..k as u32).collect();
+            for depth in [0, 3] {
+                let mut acc = Acc::default();
+                let mut pool = vec![Vec::new(); depth as usize + 1];
+                cell_minus_discs(
+                    &t,
+                    &discs,
+                    &idx,
+                    depth,
+                    1e-12,
+                    &mut pool,
+                    &mut Scratch::default(),
+                    &mut acc,
+                );
+                let (lo, hi) = (acc.lower - acc.err, acc.upper + acc.err);
+                assert!(lo <= grid + slack, "{case} {depth}: {lo} > {grid}");
+                assert!(hi >= grid - slack, "{case} {depth}: {hi} < {grid}");
+                if depth == 3 {
+                    assert!(hi - lo < 0.02 * tri_area(&t), "{case}: {lo} {hi}");
+                }
+            }
+        }
     }
 
     /// `pairs_near` must return every obstacle-object pair whose grown collision disc, at some
