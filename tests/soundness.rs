@@ -2214,52 +2214,78 @@ fn a_ring_around_a_pole_is_not_a_hole() {
 /// The McCarthy depth at a large tolerance, where obstacle discs are separated by free gaps
 /// thinner than the tolerance: a boundary point in such a gap is free, and must not be taken
 /// for covered by the disc across the gap (the cover test shrinks that disc by the tolerance).
-/// Checked against the first exit of rays from the union, as above.
+/// Checked against the first exit of rays from the union, as above; and the documented bias,
+/// also between the overlapping discs of a second row (where the union is deeper than any
+/// one disc): beyond the deepest single disc's depth, the radius stays the tolerance and
+/// `1e-7` of the window below the union's depth.
 #[test]
 fn mccarthy_union_depth_keeps_gaps_thinner_than_the_tolerance() {
     use cagebench::baselines::mccarthy::depth::{Depth, Penetration};
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(43);
-    let (mut checked, mut near_gap) = (0, 0);
+    let (mut checked, mut near_gap, mut biased_cases) = (0, 0, 0);
     for scale in [1.0, 10.0] {
         let tol = 0.02 * scale;
         let (r_obs, r_obj) = (0.45 * scale, 0.3 * scale);
         let rho = r_obs + r_obj;
         // One row of grown discs with gaps of tol / 2, and a second row whose discs each
         // touch two of the first row's across a gap of tol / 4.
-        let mut obstacles = Vec::new();
+        let mut gaps = Vec::new();
         let step = 2.0 * rho + 0.5 * tol;
         for k in -8..=8 {
-            obstacles.push(Disc::new(step * k as f64, 0.0, r_obs));
+            gaps.push(Disc::new(step * k as f64, 0.0, r_obs));
         }
         let lift = ((2.0 * rho + 0.25 * tol).powi(2) - (0.5 * step).powi(2)).sqrt();
         for k in -8..8 {
-            obstacles.push(Disc::new(step * (k as f64 + 0.5), lift, r_obs));
+            gaps.push(Disc::new(step * (k as f64 + 0.5), lift, r_obs));
         }
+        // A row of discs 1.2 rho apart.
+        let overlap: Vec<Disc> = (-6..=6)
+            .map(|k| Disc::new(1.2 * rho * k as f64, 0.0, r_obs))
+            .collect();
         let object = [Disc::new(0.0, 0.0, r_obj)];
-        let pen = Penetration::new(&obstacles, &object, Depth::Union, tol);
-        let grown: Vec<(f64, f64, f64)> = obstacles.iter().map(|d| (d.x, d.y, rho)).collect();
-        for _ in 0..300 {
-            // A centre inside one of the middle discs, biased to the side of a gap.
-            let o = obstacles[rng.random_range(5..12usize)];
-            let a = rng.random_range(0.0..TAU);
-            let d = rho * rng.random_range(0.3..1.0f64).sqrt();
-            let c = [o.x + d * a.cos(), o.y + d * a.sin()];
-            let Some(pd) = pen.at(&Pose::new(c[0], c[1], 0.0)) else {
-                continue;
-            };
-            let nearest = ray_exit(c, &grown);
-            assert!(
-                pd <= nearest * (1.0 + 1e-9) + 1e-9 * scale,
-                "scale {scale}: centre {c:?} has radius {pd}, but a ray leaves the union after \
-                 {nearest}"
-            );
-            checked += 1;
-            if nearest < 0.5 * rho {
-                near_gap += 1;
+        for (obstacles, pick) in [(&gaps, 5..12usize), (&overlap, 4..9)] {
+            let pen = Penetration::new(obstacles, &object, Depth::Union, tol);
+            let grown: Vec<(f64, f64, f64)> =
+                obstacles.iter().map(|d| (d.x, d.y, rho)).collect();
+            for _ in 0..300 {
+                // A centre inside one of the middle discs.
+                let o = obstacles[rng.random_range(pick.clone())];
+                let a = rng.random_range(0.0..TAU);
+                let d = rho * rng.random_range(0.3..1.0f64).sqrt();
+                let c = [o.x + d * a.cos(), o.y + d * a.sin()];
+                let Some(pd) = pen.at(&Pose::new(c[0], c[1], 0.0)) else {
+                    continue;
+                };
+                let nearest = ray_exit(c, &grown);
+                assert!(
+                    pd <= nearest * (1.0 + 1e-9) + 1e-9 * scale,
+                    "scale {scale}: centre {c:?} has radius {pd}, but a ray leaves the union \
+                     after {nearest}"
+                );
+                let pair = grown
+                    .iter()
+                    .map(|&(x, y, r)| r - (c[0] - x).hypot(c[1] - y))
+                    .fold(f64::NEG_INFINITY, f64::max);
+                let biased = pair.max(nearest - tol - 1e-7 * (r_obs + r_obj));
+                assert!(
+                    pd <= biased + 1e-9 * scale,
+                    "scale {scale}: centre {c:?} has radius {pd}, above the biased depth \
+                     {biased}"
+                );
+                checked += 1;
+                if nearest < 0.5 * rho {
+                    near_gap += 1;
+                }
+                if nearest - tol > pair + 0.1 * tol {
+                    biased_cases += 1;
+                }
             }
         }
     }
-    assert!(checked > 400 && near_gap > 50, "{checked} {near_gap}");
+    assert!(
+        checked > 800 && near_gap > 50 && biased_cases > 50,
+        "{checked} {near_gap} {biased_cases}"
+    );
 }
 
 /// The McCarthy collision balls at a large tolerance: no free configuration (ball-model
