@@ -1517,13 +1517,16 @@ fn mccarthy_coverage_refuses_an_uncovered_power_centre_at_every_scale() {
 /// so a simplex with a point where `min_i pow_i > -0.75 eta` is never called covered. These
 /// simplices were found by a seeded search (a common power at a point within `1e-5` of a
 /// vertex, whose own ball is tiny, the vertex covered deeper by another ball): a candidate
-/// close to a face is dropped only beyond `1 + 1e-5` barycentric, not inside it.
+/// close to a face is dropped only beyond `1 + 1e-5` barycentric, not inside it. The last two
+/// (another seeded search, on a build without the vertex test) have the point at a vertex:
+/// its own ball is tiny, a short edge's ball covers it by less than the margin, and every other
+/// candidate is deep, so only the vertex test refuses them.
 #[test]
 fn mccarthy_cover_test_keeps_its_margin_near_a_vertex() {
     use cagebench::baselines::mccarthy::coverage::simplex_covered;
     // (vertices, radii, a point of the simplex within the margin)
     type Case<'a> = (&'a [[f64; 3]], &'a [f64], [f64; 3]);
-    let cases: [Case; 3] = [
+    let cases: [Case; 5] = [
         (
             &[
                 [0.39685613833751826, 0.754888228151138, 0.22695798336222842],
@@ -1566,6 +1569,24 @@ fn mccarthy_cover_test_keeps_its_margin_near_a_vertex() {
                 0.002274157943527125,
             ],
             [0.6483727677394641, 0.37457320378751574, 0.603397333523702],
+        ),
+        (
+            &[
+                [0.0, 0.0, 0.0],
+                [0.0773369949546851, 0.09937338758304926, 0.0],
+                [-0.1289136699919824, 0.6518343992426587, 0.0],
+            ],
+            &[0.0011467220625171722, 0.12593221533745227, 0.523752013399983],
+            [0.0, 0.0, 0.0],
+        ),
+        (
+            &[
+                [0.0, 0.0, 0.0],
+                [0.012643448572314416, -0.009616766984654905, 0.0],
+                [1.3451789041171893, -0.16190607270519305, 0.0],
+            ],
+            &[0.001406203512834059, 0.01607966493866842, 1.329593991402628],
+            [0.0, 0.0, 0.0],
         ),
     ];
     let dist2 = |q: &[f64; 3], x: &[f64; 3]| (0..3).map(|a| (q[a] - x[a]).powi(2)).sum::<f64>();
