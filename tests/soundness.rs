@@ -722,11 +722,15 @@ fn blocked_edges_and_covered_triangles_lean_to_free_at_their_thresholds() {
         }
         if matches!(triangle_in_union(&p, &discs(lo)), Cover::Free(_)) {
             near_threshold += 1;
-            assert!(
-                !triangle_covered(&p, &scaled(lo), tol),
-                "case {case}: builder covers {p:?} at radii {:?}, the checker finds a free point",
-                scaled(lo)
-            );
+            // Covering is monotone in lambda: below the threshold every scale is free.
+            for l in [lo, 0.995 * lo, 0.97 * lo, 0.9 * lo, 0.7 * lo] {
+                assert!(
+                    !triangle_covered(&p, &scaled(l), tol),
+                    "case {case}: builder covers {p:?} at radii {:?} (lambda {l}), below the \
+                     checker's threshold {lo}",
+                    scaled(l)
+                );
+            }
         }
         for l in [0.5 * lo, 1.01 * hi, 1.5 * hi, 3.0 * hi] {
             if triangle_covered(&p, &scaled(l), tol) {
@@ -1576,7 +1580,11 @@ fn mccarthy_cover_test_keeps_its_margin_near_a_vertex() {
                 [0.0773369949546851, 0.09937338758304926, 0.0],
                 [-0.1289136699919824, 0.6518343992426587, 0.0],
             ],
-            &[0.0011467220625171722, 0.12593221533745227, 0.523752013399983],
+            &[
+                0.0011467220625171722,
+                0.12593221533745227,
+                0.523752013399983,
+            ],
             [0.0, 0.0, 0.0],
         ),
         (
@@ -2266,8 +2274,7 @@ fn mccarthy_union_depth_keeps_gaps_thinner_than_the_tolerance() {
         let object = [Disc::new(0.0, 0.0, r_obj)];
         for (obstacles, pick) in [(&gaps, 5..12usize), (&overlap, 4..9)] {
             let pen = Penetration::new(obstacles, &object, Depth::Union, tol);
-            let grown: Vec<(f64, f64, f64)> =
-                obstacles.iter().map(|d| (d.x, d.y, rho)).collect();
+            let grown: Vec<(f64, f64, f64)> = obstacles.iter().map(|d| (d.x, d.y, rho)).collect();
             for _ in 0..300 {
                 // A centre inside one of the middle discs.
                 let o = obstacles[rng.random_range(pick.clone())];
