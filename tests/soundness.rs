@@ -687,16 +687,29 @@ fn blocked_edges_and_covered_triangles_lean_to_free_at_their_thresholds() {
     // Random triangles, equal and unequal radii, near and far from the origin: wherever the
     // builder says covered (radii scaled by lambda), the checker's exact test must prove it; at
     // the largest scale where the checker finds a free point, the builder must say free.
+    // Every third case has a right angle at its second vertex, turned by up to 1e-3 (1e-12
+    // at the least): a radical axis of that vertex's disc and the first one is then (nearly)
+    // parallel to the second edge, the ill-conditioned case of crossings of axes with edges.
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(8);
     let (mut near_threshold, mut covered_seen) = (0, 0);
-    for case in 0..400 {
+    for case in 0..600 {
         let off = [0.0, 1e6, 1e9][case % 3];
-        let p: [[f64; 2]; 3] = [0, 1, 2].map(|_| {
+        let mut p: [[f64; 2]; 3] = [0, 1, 2].map(|_| {
             [
                 off + rng.random_range(0.0..3.0),
                 off + rng.random_range(0.0..3.0),
             ]
         });
+        if case % 3 == 1 {
+            let e = [p[1][0] - p[0][0], p[1][1] - p[0][1]];
+            let turn = rng.random_range(-1.0..1.0) * 10f64.powf(rng.random_range(-12.0..-3.0));
+            let (sn, cs) = (std::f64::consts::FRAC_PI_2 + turn).sin_cos();
+            let s = rng.random_range(0.3..1.5);
+            p[2] = [
+                p[1][0] + s * (cs * e[0] - sn * e[1]),
+                p[1][1] + s * (sn * e[0] + cs * e[1]),
+            ];
+        }
         let base: [f64; 3] = if case % 2 == 0 {
             [1.0; 3]
         } else {
@@ -745,8 +758,8 @@ fn blocked_edges_and_covered_triangles_lean_to_free_at_their_thresholds() {
             }
         }
     }
-    assert!(near_threshold > 50, "{near_threshold}");
-    assert!(covered_seen > 400, "{covered_seen}");
+    assert!(near_threshold > 80, "{near_threshold}");
+    assert!(covered_seen > 600, "{covered_seen}");
 }
 
 #[test]

@@ -120,8 +120,10 @@ pub fn edge_blocked(a: [f64; 2], ra: f64, b: [f64; 2], rb: f64, tol: f64) -> boo
 /// covered although its circumradius is large). Unequal radii: `min_i pow_i(x)` (power
 /// distances) is, inside each power cell, a convex function, so its maximum over the triangle is
 /// attained at a vertex of a power cell clipped to the triangle: a triangle vertex, a crossing
-/// of a radical axis with an edge, or the radical centre. Each candidate must lie in some disc
-/// by more than `tol`.
+/// of a radical axis with an edge, or the radical centre. The first two lie on the edges, and
+/// each edge must lie in the union of the chords of the discs shrunk by `tol`
+/// ([`edge_in_discs`]: well-conditioned, where crossings of nearly parallel axes and edges
+/// were not); the radical centre, when inside, must lie in some disc by more than `tol`.
 pub fn triangle_covered(p: &[[f64; 2]; 3], r: &[f64; 3], tol: f64) -> bool {
     if r[0] == r[1] && r[1] == r[2] {
         let rad = r[0] - tol;
@@ -164,6 +166,12 @@ fn general_covered(p: &[[f64; 2]; 3], r: &[f64; 3], tol: f64) -> bool {
             dx * dx + dy * dy < lim * lim
         })
     };
+    // The vertices, the edges' crossings with the radical axes and the radical centre are the
+    // candidates for the farthest point; the first two lie on the edges, which are checked
+    // whole: each must lie in the union of the discs' chords.
+    if !(0..3).all(|k| edge_in_discs(p[k], p[(k + 1) % 3], p, r, tol)) {
+        return false;
+    }
     // Radical axis of discs a, b: 2 x.(c_b - c_a) = |c_b|^2 - |c_a|^2 - r_b^2 + r_a^2.
     let axis = |a: usize, b: usize| {
         let n = [p[b][0] - p[a][0], p[b][1] - p[a][1]];
@@ -174,33 +182,6 @@ fn general_covered(p: &[[f64; 2]; 3], r: &[f64; 3], tol: f64) -> bool {
         (n, k)
     };
     const ILL: f64 = 1e-6;
-    for (a, b) in [(0, 1), (1, 2), (2, 0)] {
-        let (n, k) = axis(a, b);
-        let nn = (n[0] * n[0] + n[1] * n[1]).sqrt();
-        for (u, v) in [(0, 1), (1, 2), (2, 0)] {
-            let d = [p[v][0] - p[u][0], p[v][1] - p[u][1]];
-            let den = 2.0 * (d[0] * n[0] + d[1] * n[1]);
-            let dd = (d[0] * d[0] + d[1] * d[1]).sqrt();
-            let num = k - 2.0 * (p[u][0] * n[0] + p[u][1] * n[1]);
-            if den.abs() <= ILL * dd * nn {
-                // Axis (nearly) parallel to the edge: the crossing is ill-conditioned. If the
-                // difference of powers changes sign along the edge at all, give up.
-                let f0 = num;
-                let f1 = num - den;
-                if f0 * f1 <= 0.0 || f0.abs() <= ILL * nn * nn + ILL * k.abs() {
-                    return false;
-                }
-                continue;
-            }
-            let t = num / den;
-            if (-1e-12..=1.0 + 1e-12).contains(&t) {
-                let t = t.clamp(0.0, 1.0);
-                if !in_some([p[u][0] + t * d[0], p[u][1] + t * d[1]]) {
-                    return false;
-                }
-            }
-        }
-    }
     // Radical centre.
     let (n1, k1) = axis(0, 1);
     let (n2, k2) = axis(0, 2);
@@ -224,10 +205,71 @@ fn general_covered(p: &[[f64; 2]; 3], r: &[f64; 3], tol: f64) -> bool {
             && s * o(p[1], p[2], x) >= -slack
             && s * o(p[2], p[0], x) >= -slack
     };
-    if inside && !in_some(x) {
+    !inside || in_some(x)
+}
+
+/// Whether the segment `ab` lies in the union of the open discs `(c[i], r[i] - tol)`, by their
+/// chords: disc `i` holds the points `a + t (b - a)` with `t` strictly between the roots of
+/// `|a + t d - c_i|^2 = (r_i - tol)^2`, and the chords must cover `[0, 1]`, each point inside
+/// one of them (open intervals: consecutive chords must overlap).
+///
+/// Floats: the computed chord of the disc shrunk by `tol` lies inside the exact chord of the
+/// disc itself. Along any line through the disc the unshrunk chord is longer at each end by
+/// `(2 r tol - tol^2) / (H + H')` (`H`, `H'` the two half-chords), at least `tol` and near
+/// tangency about `sqrt(2 r tol)`, while a root's rounding is about `eps (L + r)^2 / H` along the
+/// line (`L` the segment's length, `eps` the unit roundoff; at most about `sqrt(eps) (L + r)`
+/// at tangency): far below for `r` above about `1e-4 r_max^2 / S` at the default tolerance
+/// (`S` the scene's diagonal; a disc covering part of an edge of length `L <= 6 r_max`). Unlike
+/// crossings of radical axes with the edge, no case is ill-conditioned in between.
+pub(crate) fn edge_in_discs(
+    a: [f64; 2],
+    b: [f64; 2],
+    c: &[[f64; 2]; 3],
+    r: &[f64; 3],
+    tol: f64,
+) -> bool {
+    let d = [b[0] - a[0], b[1] - a[1]];
+    let dd = d[0] * d[0] + d[1] * d[1];
+    let mut chords = [(f64::NAN, f64::NAN); 3];
+    for ((ch, ci), &ri) in chords.iter_mut().zip(c).zip(r) {
+        let w = [a[0] - ci[0], a[1] - ci[1]];
+        let lim = ri - tol;
+        if dd == 0.0 {
+            // A single point: inside the disc or not.
+            if w[0] * w[0] + w[1] * w[1] < lim * lim {
+                return true;
+            }
+            continue;
+        }
+        // dd t^2 + 2 bq t + cq < 0.
+        let bq = d[0] * w[0] + d[1] * w[1];
+        let cq = w[0] * w[0] + w[1] * w[1] - lim * lim;
+        let disc = bq * bq - dd * cq;
+        if lim > 0.0 && disc > 0.0 {
+            let s = disc.sqrt();
+            *ch = ((-bq - s) / dd, (-bq + s) / dd);
+        }
+    }
+    if dd == 0.0 {
         return false;
     }
-    (0..3).all(|i| in_some(p[i]))
+    // From t = 0 on: the farthest end among the chords that hold the current point.
+    let mut at = 0.0;
+    for _ in 0..3 {
+        let reach = chords
+            .iter()
+            .filter(|ch| ch.0 < at && at < ch.1)
+            .map(|ch| ch.1)
+            .fold(f64::NEG_INFINITY, f64::max);
+        if reach <= at {
+            return false;
+        }
+        if reach > 1.0 {
+            return true;
+        }
+        at = reach;
+    }
+    false
 }
 
 /// A free (uncovered) triangle of a slice, counter-clockwise, with its vertex discs' radii
