@@ -230,17 +230,14 @@ pub(crate) fn edge_in_discs(
 ) -> bool {
     let d = [b[0] - a[0], b[1] - a[1]];
     let dd = d[0] * d[0] + d[1] * d[1];
+    if dd == 0.0 {
+        // Not an edge (the centres are distinct): in doubt.
+        return false;
+    }
     let mut chords = [(f64::NAN, f64::NAN); 3];
     for ((ch, ci), &ri) in chords.iter_mut().zip(c).zip(r) {
         let w = [a[0] - ci[0], a[1] - ci[1]];
         let lim = ri - tol;
-        if dd == 0.0 {
-            // A single point: inside the disc or not.
-            if w[0] * w[0] + w[1] * w[1] < lim * lim {
-                return true;
-            }
-            continue;
-        }
         // dd t^2 + 2 bq t + cq < 0.
         let bq = d[0] * w[0] + d[1] * w[1];
         let cq = w[0] * w[0] + w[1] * w[1] - lim * lim;
@@ -249,9 +246,6 @@ pub(crate) fn edge_in_discs(
             let s = disc.sqrt();
             *ch = ((-bq - s) / dd, (-bq + s) / dd);
         }
-    }
-    if dd == 0.0 {
-        return false;
     }
     // From t = 0 on: the farthest end among the chords that hold the current point.
     let mut at = 0.0;
