@@ -999,20 +999,23 @@ fn cells_labels_hold_at_sampled_configurations() {
     assert_cells_labels(&bent, 0.1, 9, None);
 }
 
+/// Twice the signed area of `a b p` (positive when `p` is left of `a b`), from the library's
+/// exact orientation.
+fn left(a: [f64; 2], b: [f64; 2], p: [f64; 2]) -> f64 {
+    use cagebench::geometry::{orient, P2};
+    orient(
+        &P2::new(a[0], a[1]),
+        &P2::new(b[0], b[1]),
+        &P2::new(p[0], p[1]),
+    )
+}
+
 /// The hull test behind skipped joins and cheap overlaps: `strictly_inside_convex` (a fan
 /// search from the first vertex) against the edge-by-edge test, on polygons of 3 to 30
 /// vertices, one with collinear vertices, at random points and at the vertices themselves.
 #[test]
 fn hull_fan_test_agrees_with_brute_force() {
-    use cagebench::geometry::{orient, P2};
     use cagebench::slice::graph::strictly_inside_convex;
-    let left = |a: [f64; 2], b: [f64; 2], p: [f64; 2]| {
-        orient(
-            &P2::new(a[0], a[1]),
-            &P2::new(b[0], b[1]),
-            &P2::new(p[0], p[1]),
-        )
-    };
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
     let squares = vec![
         [0.0, 0.0],
@@ -1051,16 +1054,8 @@ fn hull_fan_test_agrees_with_brute_force() {
 
 #[test]
 fn skipped_joins_and_hull_shortcuts_hold_at_sampled_points() {
-    use cagebench::geometry::{orient, P2};
     use cagebench::slice::graph::{ccw, hull_core, inside_open_hull_fast, overlap_covered};
     use cagebench::slice::FreeTriangle;
-    let left = |a: [f64; 2], b: [f64; 2], p: [f64; 2]| {
-        orient(
-            &P2::new(a[0], a[1]),
-            &P2::new(b[0], b[1]),
-            &P2::new(p[0], p[1]),
-        )
-    };
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(12);
     // A skipped join: every sampled point of the common part lies in one of the six discs.
     let mut skipped = 0;
@@ -1712,13 +1707,7 @@ fn small_free_pockets_survive_hole_removal() {
 /// of the triangle holding them (a triangle whose box holds a point must not capture it).
 #[test]
 fn points_of_free_triangles_are_located_in_their_own_component() {
-    let orient = |a: [f64; 2], b: [f64; 2], p: [f64; 2]| {
-        cagebench::geometry::orient(
-            &cagebench::geometry::P2::new(a[0], a[1]),
-            &cagebench::geometry::P2::new(b[0], b[1]),
-            &cagebench::geometry::P2::new(p[0], p[1]),
-        )
-    };
+    let orient = left;
     let paper = load_scene("paper:R=4").unwrap();
     let mut total_near_other = 0;
     for (what, scene, given) in [
