@@ -638,6 +638,168 @@ fn collision_discs_follow_the_definition() {
     }
 }
 
+/// Where the exact value `s + e` (`s` the rounded result, `e` its exact error) lies against a
+/// float `x`: `Less` when `x` is below it. A float below `s` is below `s + e` too: `|e|` is
+/// at most half the spacing of the floats next to `s`.
+fn exact_cmp(x: f64, s: f64, e: f64) -> std::cmp::Ordering {
+    use std::cmp::Ordering::*;
+    if x < s {
+        Less
+    } else if x > s {
+        Greater
+    } else {
+        0.0.partial_cmp(&e).unwrap()
+    }
+}
+
+#[test]
+fn interval_operations_hold_the_exact_results() {
+    use cagebench::geometry::interval::Interval;
+    use std::cmp::Ordering::*;
+    // The exact result of each operation on floats, as a rounded value and the sign of its
+    // error: sums by Knuth's two-sum, products and quotients by a fused multiply-add (the
+    // residual of a product or quotient is exact).
+    let two_sum = |a: f64, b: f64| {
+        let s = a + b;
+        let bb = s - a;
+        (s, (a - (s - bb)) + (b - bb))
+    };
+    let holds = |r: Interval, (s, e): (f64, f64), what: &str| {
+        assert!(
+            exact_cmp(r.lo, s, e) != Greater && exact_cmp(r.hi, s, e) != Less,
+            "{what}: [{}, {}] misses {s} + {e}",
+            r.lo,
+            r.hi
+        );
+    };
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(77);
+    let mut value = || {
+        let m: f64 = rng.random_range(-1.0..1.0);
+        let x = m * 10f64.powi(rng.random_range(-8..9));
+        // Some exact small integers and zeros, where the rounding is exact.
+        match rng.random_range(0..10) {
+            0 => 0.0,
+            1 => (x * 8.0).round(),
+            _ => x,
+        }
+    };
+    let (mut inexact_sums, mut inexact_products) = (0, 0);
+    for _ in 0..20_000 {
+        let (a0, a1, b0, b1) = (value(), value(), value(), value());
+        let a = Interval {
+            lo: a0.min(a1),
+            hi: a0.max(a1),
+        };
+        let b = Interval {
+            lo: b0.min(b1),
+            hi: b0.max(b1),
+        };
+        let (sum, dif, prod) = (a + b, a - b, a * b);
+        holds(sum, two_sum(a.lo, b.lo), "sum lo");
+        holds(sum, two_sum(a.hi, b.hi), "sum hi");
+        holds(dif, two_sum(a.lo, -b.hi), "difference lo");
+        holds(dif, two_sum(a.hi, -b.lo), "difference hi");
+        inexact_sums += usize::from(two_sum(a.lo, b.lo).1 != 0.0);
+        for x in [a.lo, a.hi] {
+            for y in [b.lo, b.hi] {
+                let p = x * y;
+                let e = x.mul_add(y, -p);
+                inexact_products += usize::from(e != 0.0);
+                holds(prod, (p, e), "product");
+                if let Some(q) = a.checked_div(b) {
+                    let qq = x / y;
+                    // sign(x / y - qq) = sign((x - qq y) / y).
+                    let res = (-qq).mul_add(y, x);
+                    holds(q, (qq, res * y.signum()), "quotient");
+                }
+            }
+            let sq = a.sqr();
+            holds(sq, (x * x, x.mul_add(x, -(x * x))), "square");
+        }
+        let sq = a.sqr();
+        assert!(
+            sq.lo >= 0.0 || a.lo < 0.0,
+            "a square below 0: {sq:?} of {a:?}"
+        );
+        if a.lo <= 0.0 && 0.0 <= a.hi {
+            holds(sq, (0.0, 0.0), "square through 0");
+        }
+        let zero_in_b = b.lo <= 0.0 && 0.0 <= b.hi;
+        assert_eq!(a.checked_div(b).is_none(), zero_in_b, "{a:?} / {b:?}");
+        // Tight: at most one unit in the last place beyond the rounded extreme values.
+        let tight = |r: Interval, v: &[f64], what: &str| {
+            let lo = v.iter().copied().fold(f64::INFINITY, f64::min).next_down();
+            let hi = v
+                .iter()
+                .copied()
+                .fold(f64::NEG_INFINITY, f64::max)
+                .next_up();
+            assert!(
+                r.lo >= lo && r.hi <= hi,
+                "{what}: {r:?} wider than [{lo}, {hi}]"
+            );
+        };
+        tight(sum, &[a.lo + b.lo, a.hi + b.hi], "sum");
+        tight(dif, &[a.lo - b.hi, a.hi - b.lo], "difference");
+        let ends = [a.lo * b.lo, a.lo * b.hi, a.hi * b.lo, a.hi * b.hi];
+        tight(prod, &ends, "product");
+        if let Some(q) = a.checked_div(b) {
+            tight(
+                q,
+                &[a.lo / b.lo, a.lo / b.hi, a.hi / b.lo, a.hi / b.hi],
+                "quotient",
+            );
+        }
+        let squares = [a.lo * a.lo, a.hi * a.hi];
+        if a.lo > 0.0 || a.hi < 0.0 {
+            tight(a.sqr(), &squares, "square");
+        } else {
+            tight(a.sqr(), &[0.0, squares[0], squares[1]], "square through 0");
+        }
+        // Negation flips exactly; the common part of two intervals.
+        assert_eq!(-(-a), a);
+        match a.intersect(b) {
+            Some(c) => assert!(c.lo == a.lo.max(b.lo) && c.hi == a.hi.min(b.hi) && c.lo <= c.hi),
+            None => assert!(a.hi < b.lo || b.hi < a.lo),
+        }
+        assert_eq!(a.certainly_negative(), a.hi < 0.0);
+        assert_eq!(a.certainly_positive(), a.lo > 0.0);
+    }
+    assert!(
+        inexact_sums > 5_000 && inexact_products > 20_000,
+        "{inexact_sums} {inexact_products}"
+    );
+    // NaN certifies nothing, and does not vanish in a product or a square.
+    let nan = Interval::point(f64::NAN);
+    let one = Interval::point(1.0);
+    for r in [nan + one, nan * one, one * nan, nan.sqr(), one - nan] {
+        assert!(!r.certainly_negative() && !r.certainly_positive(), "{r:?}");
+    }
+    assert!(one.checked_div(nan).is_none() && nan.checked_div(one).is_none());
+    assert_eq!(nan.intersect(one), Some(one));
+    assert_eq!(one.intersect(nan), Some(one));
+    assert_eq!(Interval::point(2.5), Interval { lo: 2.5, hi: 2.5 });
+}
+
+#[test]
+fn a_crossing_located_up_to_an_interval_needs_a_disc_over_all_of_it() {
+    use cagebench::geometry::interval::Interval;
+    use cagebench::slice::cells::segment_in_a_disc;
+    // Unit discs at (0, 0) and (3, 0), a tiny one at (10, 10); the segment along the x axis
+    // from t0 to t1 (a = 0, d = (1, 0)).
+    let pt = Interval::point;
+    let c = [[pt(0.0), pt(0.0)], [pt(3.0), pt(0.0)], [pt(10.0), pt(10.0)]];
+    let rho2 = [pt(1.0), pt(1.0), pt(1e-6)];
+    let (a, d) = ([pt(0.0), pt(0.0)], [pt(1.0), pt(0.0)]);
+    let seg = |t0: f64, t1: f64| segment_in_a_disc(&c, &rho2, a, d, t0, t1);
+    assert!(seg(-0.9, 0.9) && seg(2.1, 3.9) && seg(0.5, 0.5));
+    // One end in a disc, the other out (in the gap, or in the other disc): not held.
+    assert!(!seg(0.5, 1.5) && !seg(1.5, 2.5) && !seg(0.5, 2.5) && !seg(1.5, 1.6));
+    // Within rounding of the circle: not certain.
+    assert!(!seg(0.0, 1.0) && !seg(-1.0, 0.0));
+    assert!(seg(0.0, 1.0 - 1e-15));
+}
+
 #[test]
 fn blocked_edges_and_covered_triangles_lean_to_free_at_their_thresholds() {
     use cagebench::slice::cells::{cell_covered, edge_blocked, triangle_covered};
@@ -691,7 +853,7 @@ fn blocked_edges_and_covered_triangles_lean_to_free_at_their_thresholds() {
     // at the least): a radical axis of that vertex's disc and the first one is then (nearly)
     // parallel to the second edge, the ill-conditioned case of crossings of axes with edges.
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(8);
-    let (mut near_threshold, mut covered_seen) = (0, 0);
+    let (mut near_threshold, mut covered_seen, mut refused_above) = (0, 0, 0);
     for case in 0..600 {
         let off = [0.0, 1e6, 1e9][case % 3];
         let mut p: [[f64; 2]; 3] = [0, 1, 2].map(|_| {
@@ -745,6 +907,11 @@ fn blocked_edges_and_covered_triangles_lean_to_free_at_their_thresholds() {
                 );
             }
         }
+        // Just above the threshold (1 % of margin) the builder's test, exact up to rounding,
+        // must cover: refusing is sound but loses tightness.
+        if !triangle_covered(&p, &scaled(1.01 * hi), tol) {
+            refused_above += 1;
+        }
         for l in [0.5 * lo, 1.01 * hi, 1.5 * hi, 3.0 * hi] {
             if triangle_covered(&p, &scaled(l), tol) {
                 covered_seen += 1;
@@ -760,6 +927,10 @@ fn blocked_edges_and_covered_triangles_lean_to_free_at_their_thresholds() {
     }
     assert!(near_threshold > 80, "{near_threshold}");
     assert!(covered_seen > 600, "{covered_seen}");
+    assert_eq!(
+        refused_above, 0,
+        "covered 1 % above the checker's threshold, refused"
+    );
 }
 
 #[test]

@@ -5,6 +5,7 @@
 
 mod bins;
 mod enclosing;
+pub mod interval;
 mod polygon;
 
 pub use bins::PointBins;

@@ -4,6 +4,7 @@
 //! equivalent-or-tighter "edge blocked / triangle covered" rules).
 
 use crate::error::{Error, Result};
+use crate::geometry::interval::Interval;
 use crate::geometry::Disc;
 use spade::{DelaunayTriangulation, HasPosition, Point2, Triangulation};
 
@@ -119,11 +120,11 @@ pub fn edge_blocked(a: [f64; 2], ra: f64, b: [f64; 2], rb: f64, tol: f64) -> boo
 /// ones that fail it go to the general test (a flat triangle under two overlapping discs is
 /// covered although its circumradius is large). Unequal radii: `min_i pow_i(x)` (power
 /// distances) is, inside each power cell, a convex function, so its maximum over the triangle is
-/// attained at a vertex of a power cell clipped to the triangle: a triangle vertex, a crossing
-/// of a radical axis with an edge, or the radical centre. The first two lie on the edges, and
-/// each edge must lie in the union of the chords of the discs shrunk by `tol`
-/// ([`edge_in_discs`]: well-conditioned, where crossings of nearly parallel axes and edges
-/// were not); the radical centre, when inside, must lie in some disc by more than `tol`.
+/// attained at a vertex of a power cell clipped to the triangle: a triangle vertex (inside its
+/// own disc), a crossing of a radical axis with an edge, or the radical centre. Each must lie
+/// in some disc shrunk by `tol`, decided in interval arithmetic with outward rounding
+/// ([`general_covered`]): no conditioning argument, and an interval that cannot decide means
+/// not covered.
 pub fn triangle_covered(p: &[[f64; 2]; 3], r: &[f64; 3], tol: f64) -> bool {
     if r[0] == r[1] && r[1] == r[2] {
         let rad = r[0] - tol;
@@ -150,120 +151,147 @@ pub fn triangle_covered(p: &[[f64; 2]; 3], r: &[f64; 3], tol: f64) -> bool {
 }
 
 fn general_covered(p: &[[f64; 2]; 3], r: &[f64; 3], tol: f64) -> bool {
-    if r.iter().any(|&x| x <= tol) {
+    // The discs shrunk by about tol: fl(r - tol) <= r, and positive, so each vertex lies
+    // inside its own disc.
+    let rho = r.map(|x| x - tol);
+    if rho.iter().any(|&x| !(x > 0.0 && x.is_finite()))
+        || p.iter().flatten().any(|v| !v.is_finite())
+    {
         return false;
     }
-    // Work relative to the first vertex: the radical-axis constants below are squared
-    // coordinates, whose rounding far from the origin (|x| ~ 1e9: constants ~ 1e18) would
-    // otherwise exceed the triangle's own size. Differences of nearby coordinates are exact.
-    let o = p[0];
-    let p = &p.map(|v| [v[0] - o[0], v[1] - o[1]]);
-    let in_some = |x: [f64; 2]| {
-        (0..3).any(|i| {
-            let dx = x[0] - p[i][0];
-            let dy = x[1] - p[i][1];
-            let lim = r[i] - tol;
-            dx * dx + dy * dy < lim * lim
-        })
+    // Floats first: a point of the triangle outside every shrunk disc by a clear margin (far
+    // above the rounding of its powers and of its orientation tests) proves it uncovered, and
+    // the test below would refuse it too. The point tried is the radical centre, where the
+    // triangles handed here (edges blocked by their own discs) are decided: most uncovered
+    // ones stop here, at a fraction of the intervals' cost.
+    let q = p.map(|v| [v[0] - p[0][0], v[1] - p[0][1]]);
+    let len2 = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2);
+    let scale2 = (0..3).fold(0.0f64, |m, k| {
+        m.max(len2(q[k], q[(k + 1) % 3])).max(rho[k] * rho[k])
+    });
+    let margin = 1e-9 * scale2;
+    let cross = |a: [f64; 2], b: [f64; 2], x: [f64; 2]| {
+        (b[0] - a[0]) * (x[1] - a[1]) - (b[1] - a[1]) * (x[0] - a[0])
     };
-    // The vertices, the edges' crossings with the radical axes and the radical centre are the
-    // candidates for the farthest point; the first two lie on the edges, which are checked
-    // whole: each must lie in the union of the discs' chords.
-    if !(0..3).all(|k| edge_in_discs(p[k], p[(k + 1) % 3], p, r, tol)) {
-        return false;
-    }
-    // Radical axis of discs a, b: 2 x.(c_b - c_a) = |c_b|^2 - |c_a|^2 - r_b^2 + r_a^2.
-    let axis = |a: usize, b: usize| {
-        let n = [p[b][0] - p[a][0], p[b][1] - p[a][1]];
-        let k = (p[b][0] * p[b][0] + p[b][1] * p[b][1])
-            - (p[a][0] * p[a][0] + p[a][1] * p[a][1])
-            - r[b] * r[b]
-            + r[a] * r[a];
-        (n, k)
-    };
-    const ILL: f64 = 1e-6;
-    // Radical centre.
-    let (n1, k1) = axis(0, 1);
-    let (n2, k2) = axis(0, 2);
-    let det = 2.0 * (n1[0] * n2[1] - n1[1] * n2[0]);
-    let scale = (n1[0].hypot(n1[1])) * (n2[0].hypot(n2[1]));
-    if det.abs() <= ILL * scale {
-        return false;
-    }
-    let x = [
-        (k1 * n2[1] - k2 * n1[1]) / det,
-        (n1[0] * k2 - n2[0] * k1) / det,
-    ];
-    let inside = {
-        let o = |a: [f64; 2], b: [f64; 2], c: [f64; 2]| {
-            (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
-        };
-        let area = o(p[0], p[1], p[2]);
-        let s = area.signum();
-        let slack = 1e-9 * area.abs();
-        s * o(p[0], p[1], x) >= -slack
-            && s * o(p[1], p[2], x) >= -slack
-            && s * o(p[2], p[0], x) >= -slack
-    };
-    !inside || in_some(x)
-}
-
-/// Whether the segment `ab` lies in the union of the open discs `(c[i], r[i] - tol)`, by their
-/// chords: disc `i` holds the points `a + t (b - a)` with `t` strictly between the roots of
-/// `|a + t d - c_i|^2 = (r_i - tol)^2`, and the chords must cover `[0, 1]`, each point inside
-/// one of them (open intervals: consecutive chords must overlap).
-///
-/// Floats: the computed chord of the disc shrunk by `tol` lies inside the exact chord of the
-/// disc itself. Along any line through the disc the unshrunk chord is longer at each end by
-/// `(2 r tol - tol^2) / (H + H')` (`H`, `H'` the two half-chords), at least `tol` and near
-/// tangency about `sqrt(2 r tol)`, while a root's rounding is about `eps (L + r)^2 / H` along the
-/// line (`L` the segment's length, `eps` the unit roundoff; at most about `sqrt(eps) (L + r)`
-/// at tangency): far below for `r` above about `1e-4 r_max^2 / S` at the default tolerance
-/// (`S` the scene's diagonal; a disc covering part of an edge of length `L <= 6 r_max`). Unlike
-/// crossings of radical axes with the edge, no case is ill-conditioned in between.
-pub(crate) fn edge_in_discs(
-    a: [f64; 2],
-    b: [f64; 2],
-    c: &[[f64; 2]; 3],
-    r: &[f64; 3],
-    tol: f64,
-) -> bool {
-    let d = [b[0] - a[0], b[1] - a[1]];
-    let dd = d[0] * d[0] + d[1] * d[1];
-    if dd == 0.0 {
-        // Not an edge (the centres are distinct): in doubt.
-        return false;
-    }
-    let mut chords = [(f64::NAN, f64::NAN); 3];
-    for ((ch, ci), &ri) in chords.iter_mut().zip(c).zip(r) {
-        let w = [a[0] - ci[0], a[1] - ci[1]];
-        let lim = ri - tol;
-        // dd t^2 + 2 bq t + cq < 0.
-        let bq = d[0] * w[0] + d[1] * w[1];
-        let cq = w[0] * w[0] + w[1] * w[1] - lim * lim;
-        let disc = bq * bq - dd * cq;
-        if lim > 0.0 && disc > 0.0 {
-            let s = disc.sqrt();
-            *ch = ((-bq - s) / dd, (-bq + s) / dd);
-        }
-    }
-    // From t = 0 on: the farthest end among the chords that hold the current point.
-    let mut at = 0.0;
-    for _ in 0..3 {
-        let reach = chords
-            .iter()
-            .filter(|ch| ch.0 < at && at < ch.1)
-            .map(|ch| ch.1)
-            .fold(f64::NEG_INFINITY, f64::max);
-        if reach <= at {
+    let area2 = cross(q[0], q[1], q[2]);
+    if area2 != 0.0 {
+        let k = [1, 2].map(|b| len2(q[b], [0.0, 0.0]) - rho[b] * rho[b] + rho[0] * rho[0]);
+        let x = [
+            (k[0] * q[2][1] - k[1] * q[1][1]) / (2.0 * area2),
+            (q[1][0] * k[1] - q[2][0] * k[0]) / (2.0 * area2),
+        ];
+        let inside = (0..3).all(|e| area2.signum() * cross(q[e], q[(e + 1) % 3], x) > margin);
+        let f = (0..3)
+            .map(|e| len2(x, q[e]) - rho[e] * rho[e])
+            .fold(f64::INFINITY, f64::min);
+        if inside && f > margin {
             return false;
         }
-        if reach > 1.0 {
-            return true;
-        }
-        at = reach;
     }
-    false
+    // Relative to the first vertex (the squares below stay of the triangle's size far from the
+    // origin), as intervals that hold the exact differences; the first vertex is then 0.
+    let pt = Interval::point;
+    let rel = |v: [f64; 2]| [pt(v[0]) - pt(p[0][0]), pt(v[1]) - pt(p[0][1])];
+    let c: [[Interval; 2]; 3] = [[pt(0.0), pt(0.0)], rel(p[1]), rel(p[2])];
+    let rho2 = rho.map(|x| pt(x).sqr());
+    let pow = |q: usize, x: [Interval; 2]| power(c[q], rho2[q], x);
+    let in_a_disc = |a, d, t0, t1| segment_in_a_disc(&c, &rho2, a, d, t0, t1);
+    // h_ij = pow_i - pow_j = (c_j - c_i) . (2 x - c_i - c_j) - (rho_i - rho_j) (rho_i + rho_j),
+    // affine; factored so that nearly equal discs give a small value with a small error.
+    let two = pt(2.0);
+    let h = |i: usize, j: usize, x: [Interval; 2]| {
+        let n = [c[j][0] - c[i][0], c[j][1] - c[i][1]];
+        n[0] * (two * x[0] - c[i][0] - c[j][0]) + n[1] * (two * x[1] - c[i][1] - c[j][1])
+            - (pt(rho[i]) - pt(rho[j])) * (pt(rho[i]) + pt(rho[j]))
+    };
+    // The vertices lie in their own discs. The edges: each crossing of a radical axis
+    // (h_ij = 0) with an edge must lie in some disc. With one strict sign at both ends of the
+    // edge, h_ij has no zero on it; otherwise its zero lies in t = h(a) / (h(a) - h(b)), an
+    // interval (all of [0, 1] when that is unsure).
+    let unit = Interval { lo: 0.0, hi: 1.0 };
+    for k in 0..3 {
+        let (a, b) = (c[k], c[(k + 1) % 3]);
+        let d = [b[0] - a[0], b[1] - a[1]];
+        // Shorter than the two end discs' radii together: each point is in one of them.
+        let reach = pt(rho[k]) + pt(rho[(k + 1) % 3]);
+        if (d[0].sqr() + d[1].sqr()).hi < reach.sqr().lo {
+            continue;
+        }
+        for (i, j) in [(0, 1), (0, 2), (1, 2)] {
+            let (h0, h1) = (h(i, j, a), h(i, j, b));
+            let one_sign = (h0.certainly_positive() && h1.certainly_positive())
+                || (h0.certainly_negative() && h1.certainly_negative());
+            if one_sign {
+                continue;
+            }
+            let t = h0.checked_div(h0 - h1).unwrap_or(unit).intersect(unit);
+            if let Some(t) = t {
+                if !in_a_disc(a, d, t.lo, t.hi) {
+                    return false;
+                }
+            }
+        }
+    }
+    // The radical centre (h_01 = h_02 = 0): with c_0 = 0, 2 x . c_b = k_b for b = 1, 2, where
+    // k_b = |c_b|^2 - (rho_b - rho_0) (rho_b + rho_0), by Cramer's rule over intervals. Unsure
+    // (the triangle is flat within rounding): not covered.
+    let n = [c[1], c[2]];
+    let kk = [1, 2].map(|b| {
+        c[b][0].sqr() + c[b][1].sqr() - (pt(rho[b]) - pt(rho[0])) * (pt(rho[b]) + pt(rho[0]))
+    });
+    let det = two * (n[0][0] * n[1][1] - n[0][1] * n[1][0]);
+    let (Some(x0), Some(x1)) = (
+        (kk[0] * n[1][1] - kk[1] * n[0][1]).checked_div(det),
+        (n[0][0] * kk[1] - n[1][0] * kk[0]).checked_div(det),
+    ) else {
+        return false;
+    };
+    let x = [x0, x1];
+    // Certainly outside the triangle (strictly beyond one edge's line, on the side away from
+    // the third vertex): not a candidate. Otherwise it must lie in some disc. `det` is four
+    // times the signed area, so its sign is the triangle's orientation.
+    let side = |a: [Interval; 2], b: [Interval; 2]| {
+        (b[0] - a[0]) * (x[1] - a[1]) - (b[1] - a[1]) * (x[0] - a[0])
+    };
+    let outside = (0..3).any(|k| {
+        let s = side(c[k], c[(k + 1) % 3]);
+        if det.certainly_positive() {
+            s.certainly_negative()
+        } else {
+            s.certainly_positive()
+        }
+    });
+    outside || (0..3).any(|q| pow(q, x).certainly_negative())
+}
+
+/// `|x - c|^2 - rho2` over a box `x`: an interval that holds the power of every point of it.
+fn power(c: [Interval; 2], rho2: Interval, x: [Interval; 2]) -> Interval {
+    (x[0] - c[0]).sqr() + (x[1] - c[1]).sqr() - rho2
+}
+
+/// Whether one of the discs (centres `c`, squared radii `rho2`, as intervals) certainly holds
+/// every point of the segment `a + t d`, `t` in `[t0, t1]` ([`general_covered`]'s test of a
+/// crossing located only up to that interval). A power is convex along a line, so below 0 at
+/// both ends of the segment is below 0 on all of it; one end is not enough.
+pub fn segment_in_a_disc(
+    c: &[[Interval; 2]; 3],
+    rho2: &[Interval; 3],
+    a: [Interval; 2],
+    d: [Interval; 2],
+    t0: f64,
+    t1: f64,
+) -> bool {
+    let at = |t: f64| {
+        [
+            a[0] + d[0] * Interval::point(t),
+            a[1] + d[1] * Interval::point(t),
+        ]
+    };
+    let (x0, x1) = (at(t0), at(t1));
+    (0..3).any(|q| {
+        power(c[q], rho2[q], x0).certainly_negative()
+            && power(c[q], rho2[q], x1).certainly_negative()
+    })
 }
 
 /// A free (uncovered) triangle of a slice, counter-clockwise, with its vertex discs' radii
