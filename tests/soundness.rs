@@ -2104,6 +2104,36 @@ fn pockets_free_by_less_than_the_tolerance_or_right_angled_are_kept() {
 /// Every slice is joined to both neighbours, across the seam too, for every slice count (the
 /// joins between adjacent slices are what connects the configuration space in theta).
 #[test]
+fn the_tight_slice_count_for_eps_is_the_smallest_whose_shrink_fits() {
+    use cagebench::slice::Partition;
+    // At each count's boundary (eps a few units in the last place below the chord of pi / k),
+    // the rounding of the closed-form estimate sometimes lands on k itself, which is one too
+    // few; the count must still be the smallest whose chord is at most eps.
+    let chord = |a: f64, r: f64| 2.0 * (a / 2.0).sin() * r;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(41);
+    let mut raised = 0;
+    for k in 1..400usize {
+        for _ in 0..10 {
+            let rho: f64 = rng.random_range(0.01..100.0);
+            let mut eps = chord(PI / k as f64, rho);
+            for _ in 0..4 {
+                eps = eps.next_down();
+                let s = Partition::tight_count_for_eps(eps, rho);
+                assert!(
+                    chord(PI / s as f64, rho) <= eps
+                        && (s == 1 || chord(PI / (s - 1) as f64, rho) > eps),
+                    "eps {eps:e}, rho {rho}: count {s}"
+                );
+                let estimate = PI / (2.0 * (eps / (2.0 * rho)).asin());
+                raised += usize::from((estimate.ceil() as usize) < s);
+            }
+        }
+    }
+    // The case above is met (the estimate's ceiling one too few), not only the easy ones.
+    assert!(raised > 100, "{raised}");
+}
+
+#[test]
 fn adjacent_slices_include_the_seam_for_every_count() {
     use cagebench::slice::Partition;
     for s in 1..=17usize {
