@@ -775,6 +775,27 @@ fn interval_operations_hold_the_exact_results() {
     for r in [nan + one, nan * one, one * nan, nan.sqr(), one - nan] {
         assert!(!r.certainly_negative() && !r.certainly_positive(), "{r:?}");
     }
+    // A half-NaN interval (an overflow's `-inf + inf` at one end; a sum's other end stays a
+    // valid bound) makes a square or product certify nothing: `f64::min` would drop the NaN
+    // and keep the other end's value for both.
+    let inf = f64::INFINITY;
+    let half = Interval { lo: -inf, hi: 1.0 } + Interval { lo: inf, hi: inf };
+    assert!(half.lo.is_nan(), "{half:?}");
+    for h in [
+        half,
+        Interval {
+            lo: 1.0,
+            hi: f64::NAN,
+        },
+    ] {
+        for r in [h.sqr(), h * one, one * h] {
+            assert!(
+                !r.certainly_negative() && !r.certainly_positive(),
+                "{h:?}: {r:?}"
+            );
+        }
+        assert!(one.checked_div(h).is_none());
+    }
     assert!(one.checked_div(nan).is_none() && nan.checked_div(one).is_none());
     assert_eq!(nan.intersect(one), Some(one));
     assert_eq!(one.intersect(nan), Some(one));
