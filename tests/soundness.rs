@@ -928,10 +928,10 @@ fn blocked_edges_and_covered_triangles_lean_to_free_at_their_thresholds() {
                 );
             }
         }
-        // Just above the threshold (1 % of margin) the builder's test, exact up to rounding,
-        // must cover: refusing is sound but loses tightness.
-        if !triangle_covered(&p, &scaled(1.01 * hi), tol) {
-            refused_above += 1;
+        // From just above the threshold (1 % of margin) on, the builder's test, exact up to
+        // rounding, must cover: refusing is sound but loses tightness.
+        for l in [1.01 * hi, 1.1 * hi, 1.5 * hi, 3.0 * hi] {
+            refused_above += usize::from(!triangle_covered(&p, &scaled(l), tol));
         }
         for l in [0.5 * lo, 1.01 * hi, 1.5 * hi, 3.0 * hi] {
             if triangle_covered(&p, &scaled(l), tol) {
