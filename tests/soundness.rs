@@ -1683,7 +1683,13 @@ fn mccarthy_coverage_refuses_an_uncovered_power_centre_at_every_scale() {
         w.iter_mut().for_each(|x| *x /= sum);
         let p = [0, 1, 2].map(|a| (0..k).map(|i| w[i] * xs[i][a]).sum::<f64>());
         let dist2 = |q: &[f64; 3], x: &[f64; 3]| (0..3).map(|a| (q[a] - x[a]).powi(2)).sum::<f64>();
-        let delta = if case % 2 == 0 { 1e-3 } else { -2e-2 } * d2;
+        // Uncovered by a wide margin or by a hair (a common power of 1e-9 D^2, far above the
+        // rounding of this test's own arithmetic and far below the old test's margin 1e-5 D^2).
+        let delta = match case % 4 {
+            0 => 1e-3,
+            2 => 1e-9,
+            _ => -2e-2,
+        } * d2;
         let r2: Vec<f64> = xs.iter().map(|x| dist2(&p, x) - delta).collect();
         if r2.iter().any(|&r| r <= 0.0) {
             continue;
@@ -1716,17 +1722,17 @@ fn mccarthy_coverage_refuses_an_uncovered_power_centre_at_every_scale() {
     assert!(uncovered > 1000 && claims > 100, "{uncovered} {claims}");
 }
 
-/// The McCarthy cover test keeps its documented margin: it requires `min_i pow_i < -eta`
-/// (`eta = 1e-5 D^2`) at every candidate, and its candidates are accurate to about `0.2 eta`,
-/// so a simplex with a point where `min_i pow_i > -0.75 eta` is never called covered. These
-/// simplices were found by a seeded search (a common power at a point within `1e-5` of a
-/// vertex, whose own ball is tiny, the vertex covered deeper by another ball): a candidate
-/// close to a face is dropped only beyond `1 + 1e-5` barycentric, not inside it. The last two
-/// (another seeded search, on a build without the vertex test) have the point at a vertex:
-/// its own ball is tiny, a short edge's ball covers it by less than the margin, and every other
-/// candidate is deep, so only the vertex test refuses them.
+/// The McCarthy cover test decides the exact criterion, with no margin: a simplex with one
+/// point outside every ball by a hair (each radius `1 - 1e-9` times the point's distance) is
+/// never called covered. The
+/// points come from seeded searches for hard cases of the test's older version, which had a
+/// margin `eta = 1e-5 D^2`: a common power at a point within `1e-5` of a vertex whose own ball is
+/// tiny, the vertex covered deeper by another ball (a candidate near a face), and two at a
+/// vertex whose own ball is tiny. Here every ball is shrunk just enough to leave the point out
+/// (a vertex point is first moved towards the centroid to twice its own ball's radius, as a
+/// vertex always lies in its own ball), the vertices rotated, at scales 1, 1e3 and 1e-3.
 #[test]
-fn mccarthy_cover_test_keeps_its_margin_near_a_vertex() {
+fn mccarthy_cover_test_refuses_a_point_outside_by_a_hair() {
     use cagebench::baselines::mccarthy::coverage::simplex_covered;
     // (vertices, radii, a point of the simplex within the margin)
     type Case<'a> = (&'a [[f64; 3]], &'a [f64], [f64; 3]);
@@ -1798,7 +1804,7 @@ fn mccarthy_cover_test_keeps_its_margin_near_a_vertex() {
         ),
     ];
     let dist2 = |q: &[f64; 3], x: &[f64; 3]| (0..3).map(|a| (q[a] - x[a]).powi(2)).sum::<f64>();
-    // Also 1000 times larger and smaller: the margin scales with `D^2`.
+    // Also 1000 times larger and smaller.
     let scaled = cases.iter().flat_map(|(xs, rs, p)| {
         [1.0, 1e3, 1e-3].map(|s: f64| {
             let xs: Vec<[f64; 3]> = xs.iter().map(|x| x.map(|c| s * c)).collect();
@@ -1807,33 +1813,36 @@ fn mccarthy_cover_test_keeps_its_margin_near_a_vertex() {
         })
     });
     for (i, (xs, rs, p)) in scaled.enumerate() {
-        let (xs, rs, p) = (&xs[..], &rs[..], &p);
-        let d2 = xs
+        let (xs, rs) = (&xs[..], &rs[..]);
+        let k = xs.len();
+        let mut q = p;
+        if let Some(v) = (0..k).find(|&v| xs[v] == p) {
+            let c = [0, 1, 2].map(|a| xs.iter().map(|x| x[a]).sum::<f64>() / k as f64);
+            let t = 2.0 * rs[v] / dist2(&c, &p).sqrt();
+            q = [0, 1, 2].map(|a| p[a] + t * (c[a] - p[a]));
+        }
+        // Each radius at most `(1 - 1e-9)` times the distance to q: q's power is at least
+        // `1e-9` of its squared distance, far above this test's rounding.
+        let shrunk: Vec<f64> = xs
             .iter()
-            .flat_map(|a| xs.iter().map(move |b| dist2(a, b)))
-            .fold(0.0, f64::max);
-        let eta = 1e-5 * d2;
-        let f = xs
-            .iter()
-            .zip(rs.iter())
-            .map(|(x, r)| dist2(p, x) - r * r)
-            .fold(f64::INFINITY, f64::min);
-        // The point is in the simplex (barycentric weights from the search were positive) and
-        // within the margin.
-        assert!(
-            f > -0.75 * eta && f < 0.0,
-            "case {i}: f / eta = {}",
-            f / eta
-        );
-        for m in 0..xs.len() {
+            .zip(rs)
+            .map(|(x, &r)| r.min(dist2(&q, x).sqrt() * (1.0 - 1e-9)))
+            .collect();
+        for (x, r) in xs.iter().zip(&shrunk) {
+            let d = dist2(&q, x);
+            assert!(
+                *r > 0.0 && d - r * r > 1e-9 * d,
+                "case {i}: {q:?} is not left out"
+            );
+        }
+        for m in 0..k {
             let mut ys = xs.to_vec();
-            let mut ss = rs.to_vec();
+            let mut ss = shrunk.clone();
             ys.rotate_left(m);
             ss.rotate_left(m);
             assert!(
                 !simplex_covered(&ys, &ss),
-                "case {i} (vertices rotated by {m}): called covered, yet f / eta = {} at {p:?}",
-                f / eta
+                "case {i} (vertices rotated by {m}): called covered, yet {q:?} is in no ball"
             );
         }
     }

@@ -5,44 +5,43 @@
 //! open balls iff `f(p) = min_i pow_i(p) < 0` on all of `T`. The power cells cut `T` into convex
 //! pieces on each of which `f` is one convex `pow_i`, so the maximum of `f` over `T` is reached
 //! at a vertex of some piece: a point of a face `S` of `T` (vertex, edge, triangle, the
-//! tetrahedron itself) where `|S|` balls have equal power (`|S| - 1` radical planes meet `S`).
+//! tetrahedron itself) where `|S|` balls `Q` have equal power and their `|S| - 1` radical planes
+//! meet `S` in that one point (a system of full rank: the differences `pow_q0 - pow_qa` of the
+//! balls active at a piece's vertex span its rank, and `m` independent ones share one `q0`).
 //! We enumerate every such candidate (for a tetrahedron: 4 vertices, 6 edges x 6 ball pairs,
-//! 4 triangles x 4 ball triples, 1 power centre) and require `f < -eta` at each.
+//! 4 triangles x 4 ball triples, 1 power centre) and require `f < 0` at each; a system of
+//! lower rank has no such point and is skipped.
 //!
-//! **Floating point, biased to "not covered".** Each candidate solves an `m x m` system
-//! (`m <= 3`) whose entries are bounded by `2 D^2` (`D` = longest edge). A system whose
-//! determinant is below `1e-6 (2 D^2)^m` is called unsure and the simplex *not covered*; for the
-//! others the computed candidate lies within about `1e-6 D` of the exact one, so `f` there
-//! differs by at most about `2e-6 D^2`, well inside the margin `eta = 1e-5 D^2` (plus
-//! `1e-12 r_max^2` for the rounding of the squared radii, which amounts to perturbing each radius
-//! by far less than the scene tolerance the caller already subtracted). Candidates are kept when
-//! they are within `1e-5` (barycentric) of their face, so none is lost to rounding; keeping a
-//! few outside points only makes the test stricter. A ball of radius `<= 0` (a free sample)
-//! makes the simplex not covered (its centre, a vertex, is not covered).
-//!
-//! A singular system is skipped only when one of its constraints `pow_q0 - pow_qa` is within
-//! `eta / 8` of zero on the whole face: the balls `q0` and `qa` then act as one ball there, the
-//! points that bound their joint piece are other candidates, and by convexity `f` at the
-//! skipped point exceeds the largest of those by at most `eta / 4` (at most three such steps,
-//! one per dimension, so the total stays below `eta`). Any other singular system is unsure.
-//! Flat tetrahedra (slivers) are therefore usually *not covered* unless one ball holds all
-//! four vertices: sound, at some cost in tightness.
+//! **Floating point: outward-rounded intervals** ([`crate::geometry::interval`]), as the
+//! slice method's covered-triangle test. Every quantity is an interval that holds its exact
+//! value, and every decision that leads to *covered* is certain: a constraint skipped as
+//! never zero on a face has a certain strict sign at all of the face's vertices; a candidate
+//! skipped as outside its face has a barycentric coordinate certainly below 0 or a sum
+//! certainly above 1; a kept candidate's enclosure (clamped to the face's coordinate range,
+//! where the candidate lies if it matters) must lie certainly inside one ball. A face that one
+//! ball certainly holds (all its vertices) is covered whole (the power is convex) and its
+//! systems are skipped. A system whose determinant's interval holds 0 may be singular (no
+//! candidate) or not (a candidate somewhere on the face): it is skipped, and the balls `q0` and
+//! `qa` of its constraint smallest on the face are merged in the argument. With `f''` the
+//! minimum without `qa`, `f <= f'' <= f + w` on the face (`w` the constraint's largest size
+//! there), and `f''` takes its largest value at its own candidates, which are candidates here
+//! too (checked, or skipped in turn, one ball fewer each time, so at most `k - 1` times). So the
+//! test passes only when every checked bound is below `-(k - 1) w_max`: for exact ties (grids,
+//! symmetric simplices) `w_max` is a rounding error, for a near-singular system between
+//! general balls it is large and the simplex is *not covered* (sound, at some cost in
+//! tightness for slivers). There is no other margin: the exact criterion, decided or refused.
+//! A ball of radius `<= 0` (a free sample), a coordinate that is not finite or an overflow
+//! makes the simplex not covered (before issue 13's third pass this test had margins, `1e-5
+//! D^2` on `f` and a determinant guard of `1e-6`, whose mutants could only be argued under
+//! conditions).
 
-/// Margin factor on `D^2` (see the module documentation).
-const ETA: f64 = 1e-5;
-/// Relative determinant below which a candidate system is unsure.
-const THETA: f64 = 1e-6;
-/// Barycentric slack for keeping candidates.
-const SLACK: f64 = 1e-5;
+use crate::geometry::interval::Interval;
 
-fn sub(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-fn dot(a: &[f64; 3], b: &[f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-fn norm2(a: &[f64; 3]) -> f64 {
-    dot(a, a)
+/// An enclosure of `pow(p) = |p - c|^2 - r^2` for every `p` of the box `p`, with `r2` an
+/// enclosure of `r^2`.
+fn power(p: &[Interval; 3], c: &[f64; 3], r2: Interval) -> Interval {
+    let pt = Interval::point;
+    (p[0] - pt(c[0])).sqr() + (p[1] - pt(c[1])).sqr() + (p[2] - pt(c[2])).sqr() - r2
 }
 
 /// Whether the union of the open balls `(xs[i], rs[i])` certainly covers the simplex with
@@ -51,147 +50,203 @@ pub fn simplex_covered(xs: &[[f64; 3]], rs: &[f64]) -> bool {
     let k = xs.len();
     debug_assert!(k == 3 || k == 4);
     debug_assert_eq!(rs.len(), k);
-    if rs.iter().any(|&r| r.is_nan() || r <= 0.0) {
+    if rs.iter().any(|&r| !r.is_finite() || r <= 0.0)
+        || xs.iter().flatten().any(|c| !c.is_finite())
+    {
         return false;
     }
-    let mut d2: f64 = 0.0;
+    // A simplex of coincident points is refused (no caller builds one).
+    if (1..k).all(|i| xs[i] == xs[0]) {
+        return false;
+    }
+    let pt = Interval::point;
+    let mut r2 = [pt(0.0); 4];
+    let mut corners = [[pt(0.0); 3]; 4];
+    for l in 0..k {
+        r2[l] = pt(rs[l]).sqr();
+        corners[l] = xs[l].map(pt);
+    }
+    // pow[i][l]: an enclosure of pow_i at vertex l.
+    let mut pow = [[pt(0.0); 4]; 4];
     for i in 0..k {
-        for j in (i + 1)..k {
-            d2 = d2.max(norm2(&sub(&xs[i], &xs[j])));
+        for l in 0..k {
+            pow[i][l] = power(&corners[l], &xs[i], r2[i]);
+            // Overflow (coordinates near f64::MAX) certifies nothing.
+            if pow[i][l].lo.is_nan() || pow[i][l].hi.is_nan() {
+                return false;
+            }
         }
     }
-    if d2 <= 0.0 || !d2.is_finite() {
-        return false;
-    }
-    let rmax2 = rs.iter().map(|r| r * r).fold(0.0, f64::max);
-    let eta = ETA * d2 + 1e-12 * rmax2;
-    let f = |p: &[f64; 3]| -> f64 {
+    // A certain upper bound of `f` on the face of vertex mask `s` from one ball (a power is
+    // convex, so its largest value on the face is at a vertex); below 0 when that ball holds
+    // the face.
+    let one_ball = |s: u32| {
         (0..k)
-            .map(|i| norm2(&sub(p, &xs[i])) - rs[i] * rs[i])
+            .map(|i| {
+                (0..k)
+                    .filter(|&l| s >> l & 1 == 1)
+                    .map(|l| pow[i][l].hi)
+                    .fold(f64::NEG_INFINITY, f64::max)
+            })
             .fold(f64::INFINITY, f64::min)
     };
-    // One ball containing every vertex (with margin) contains the simplex.
-    if (0..k).any(|i| (0..k).all(|l| norm2(&sub(&xs[l], &xs[i])) < rs[i] * rs[i] - eta)) {
+    let full = (1u32 << k) - 1;
+    if one_ball(full) < 0.0 {
         return true;
     }
-    // Vertices.
-    if xs.iter().any(|x| f(x) >= -eta) {
-        return false;
+    // g[i][j][l] (i < j): an enclosure of `pow_i - pow_j` at vertex l, affine in the point.
+    let mut g = [[[pt(0.0); 4]; 4]; 4];
+    for i in 0..k {
+        for j in (i + 1)..k {
+            for l in 0..k {
+                g[i][j][l] = pow[i][l] - pow[j][l];
+                if g[i][j][l].lo.is_nan() || g[i][j][l].hi.is_nan() {
+                    return false;
+                }
+            }
+        }
     }
-    let scale = 2.0 * d2;
-    let err = 1e-9 * d2 + 1e-12 * rmax2;
-    // Faces S (size m + 1 >= 2) of the simplex and ball sets Q of the same size.
-    let subsets = |size: usize| -> Vec<Vec<usize>> {
-        (0u32..(1 << k))
-            .filter(|m| m.count_ones() as usize == size)
-            .map(|m| (0..k).filter(|&i| m & (1 << i) != 0).collect())
-            .collect()
+    // `fmax`: the largest certain upper bound of `f` over the candidates checked (vertices
+    // first: each lies in its own ball) and the faces one ball holds. `flat`: the largest
+    // `|pow_q0 - pow_qa|` on a face over the systems skipped as possibly singular (below).
+    let mut fmax = (0..k)
+        .map(|l| one_ball(1 << l))
+        .fold(f64::NEG_INFINITY, f64::max);
+    let mut flat: f64 = 0.0;
+    // The members of a vertex mask, in increasing order.
+    let members = |mask: u32| {
+        let mut out = [0usize; 4];
+        for (n, i) in (0..k).filter(|&i| mask >> i & 1 == 1).enumerate() {
+            out[n] = i;
+        }
+        out
     };
+    // Faces S (size m + 1 >= 2) of the simplex and ball sets Q of the same size.
     for size in 2..=k {
+        if fmax >= 0.0 {
+            return false;
+        }
         let m = size - 1;
-        let faces = subsets(size);
-        for s in &faces {
-            let x0 = &xs[s[0]];
-            let dirs: Vec<[f64; 3]> = s[1..].iter().map(|&l| sub(&xs[l], x0)).collect();
-            for q in &faces {
-                let c0 = &xs[q[0]];
+        let masks = (1..=full).filter(|mask: &u32| mask.count_ones() as usize == size);
+        for smask in masks.clone() {
+            let held = one_ball(smask);
+            if held < 0.0 {
+                fmax = fmax.max(held);
+                continue;
+            }
+            let s = members(smask);
+            let x0 = &corners[s[0]];
+            let mut dirs = [[pt(0.0); 3]; 3];
+            for l in 0..m {
+                dirs[l] = [0, 1, 2].map(|e| pt(xs[s[l + 1]][e]) - pt(xs[s[0]][e]));
+            }
+            for qmask in masks.clone() {
+                let q = members(qmask);
                 // g_a(x0 + sum_l lambda_l dir_l) = g0[a] + sum_l mat[a][l] lambda_l, where
-                // g_a = pow_q0 - pow_qa (affine).
-                let mut mat = [[0.0; 3]; 3];
-                let mut g0 = [0.0; 3];
+                // g_a = pow_q0 - pow_qa (affine, so mat[a][l] = g_a(x_l+1) - g_a(x0)).
+                let mut mat = [[pt(0.0); 3]; 3];
+                let mut g0 = [pt(0.0); 3];
                 let mut never_zero = false;
+                let mut smallest = f64::INFINITY;
                 for a in 0..m {
-                    let ca = &xs[q[a + 1]];
-                    let grad = sub(ca, c0); // d/dp (pow_q0 - pow_qa) = 2 (ca - c0)
-                    g0[a] = norm2(&sub(x0, c0)) - norm2(&sub(x0, ca)) - rs[q[0]] * rs[q[0]]
-                        + rs[q[a + 1]] * rs[q[a + 1]];
-                    let mut lo = g0[a];
-                    let mut hi = g0[a];
+                    let at = &g[q[0]][q[a + 1]];
+                    g0[a] = at[s[0]];
                     for l in 0..m {
-                        mat[a][l] = 2.0 * dot(&grad, &dirs[l]);
-                        let g = g0[a] + mat[a][l];
-                        lo = lo.min(g);
-                        hi = hi.max(g);
+                        mat[a][l] = at[s[l + 1]] - g0[a];
                     }
-                    // g_a is affine on S: no zero on S when it keeps one strict sign at its
-                    // vertices.
-                    if lo > err || hi < -err {
+                    // g_a is affine on S: no zero on S when it has one certain strict sign at
+                    // all of S's vertices.
+                    let vals = s[..size].iter().map(|&l| at[l]);
+                    if vals.clone().all(|v| v.certainly_positive())
+                        || vals.clone().all(|v| v.certainly_negative())
+                    {
                         never_zero = true;
                     }
+                    let size_a = vals.map(|v| v.lo.abs().max(v.hi.abs())).fold(0.0, f64::max);
+                    smallest = smallest.min(size_a);
                 }
                 if never_zero {
                     continue;
                 }
-                let Some(lambda) = solve(&mat, &g0, m, THETA * scale.powi(m as i32)) else {
-                    // A constraint that is (nearly) zero on all of S makes the system singular
-                    // but the candidate redundant: the pieces it would bound are bounded by other
-                    // candidates, and convexity bounds `f` there within eta / 4.
-                    let flat = (0..m).any(|a| {
-                        std::iter::once(g0[a])
-                            .chain((0..m).map(|l| g0[a] + mat[a][l]))
-                            .all(|g| g.abs() <= eta / 8.0)
-                    });
-                    if flat {
-                        continue;
-                    }
-                    return false;
+                let Some(lambda) = solve(&mat, &g0, m) else {
+                    // The determinant may be 0. Merge the balls q0 and qa of the constraint
+                    // smallest on S: with f'' the minimum without qa, f <= f'' <= f + |g_a| on
+                    // S, and f'' takes its largest value on S at its own candidates, which are
+                    // also candidates here (checked into fmax, or skipped in turn, one ball
+                    // fewer each time). So max f on S <= fmax + (k - 1) flat: the end checks it.
+                    flat = flat.max(smallest);
+                    continue;
                 };
-                let sum: f64 = lambda[..m].iter().sum();
-                if lambda[..m].iter().any(|&l| l < -SLACK) || sum > 1.0 + SLACK {
+                let sum = lambda[..m].iter().fold(pt(0.0), |acc, &l| acc + l);
+                if lambda[..m].iter().any(|l| l.certainly_negative()) || sum.lo > 1.0 {
                     continue;
                 }
+                // Where the candidate lies if it is in S: each coordinate in [0, 1] (one
+                // certainly above 1 puts it outside).
+                let unit = Interval { lo: 0.0, hi: 1.0 };
                 let mut p = *x0;
+                let mut outside = false;
                 for l in 0..m {
-                    for (c, pc) in p.iter_mut().enumerate() {
-                        *pc += lambda[l] * dirs[l][c];
+                    let Some(w) = lambda[l].intersect(unit) else {
+                        outside = true;
+                        break;
+                    };
+                    for e in 0..3 {
+                        p[e] = p[e] + w * dirs[l][e];
                     }
                 }
-                if f(&p) >= -eta {
-                    return false;
+                if outside {
+                    continue;
                 }
+                // An upper bound of f there: the power of the first ball (q0 first, whose
+                // power is f at a piece's vertex) that certainly holds the box.
+                let order = std::iter::once(q[0]).chain((0..k).filter(|&i| i != q[0]));
+                let Some(f) = order
+                    .map(|i| power(&p, &xs[i], r2[i]).hi)
+                    .find(|&f| f < 0.0)
+                else {
+                    return false;
+                };
+                fmax = fmax.max(f);
             }
         }
     }
-    true
+    // Both are certain bounds; the product is rounded up.
+    let budget = ((k - 1) as f64 * flat) * (1.0 + 4.0 * f64::EPSILON);
+    fmax < -budget
 }
 
-/// Solves `mat * lambda = -g0` (size `m <= 3`) by Cramer's rule; `None` when
-/// `|det| < min_det`.
-fn solve(mat: &[[f64; 3]; 3], g0: &[f64; 3], m: usize, min_det: f64) -> Option<[f64; 3]> {
+/// Solves `mat * lambda = -g0` (size `m <= 3`) by Cramer's rule in intervals: each result
+/// holds the exact solution of every system within the enclosures; `None` when the
+/// determinant's interval may hold 0.
+fn solve(mat: &[[Interval; 3]; 3], g0: &[Interval; 3], m: usize) -> Option<[Interval; 3]> {
     let b = [-g0[0], -g0[1], -g0[2]];
+    let zero = Interval::point(0.0);
+    let det2 = |a: Interval, b: Interval, c: Interval, d: Interval| a * d - b * c;
     match m {
-        1 => {
-            let d = mat[0][0];
-            (d.abs() >= min_det).then(|| [b[0] / d, 0.0, 0.0])
-        }
+        1 => Some([b[0].checked_div(mat[0][0])?, zero, zero]),
         2 => {
-            let d = mat[0][0] * mat[1][1] - mat[0][1] * mat[1][0];
-            if d.abs() < min_det {
-                return None;
-            }
+            let d = det2(mat[0][0], mat[0][1], mat[1][0], mat[1][1]);
             Some([
-                (b[0] * mat[1][1] - mat[0][1] * b[1]) / d,
-                (mat[0][0] * b[1] - b[0] * mat[1][0]) / d,
-                0.0,
+                det2(b[0], mat[0][1], b[1], mat[1][1]).checked_div(d)?,
+                det2(mat[0][0], b[0], mat[1][0], b[1]).checked_div(d)?,
+                zero,
             ])
         }
         3 => {
-            let det3 = |a: &[[f64; 3]; 3]| {
-                a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1])
-                    - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
-                    + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0])
+            let det3 = |a: &[[Interval; 3]; 3]| {
+                a[0][0] * det2(a[1][1], a[1][2], a[2][1], a[2][2])
+                    - a[0][1] * det2(a[1][0], a[1][2], a[2][0], a[2][2])
+                    + a[0][2] * det2(a[1][0], a[1][1], a[2][0], a[2][1])
             };
             let d = det3(mat);
-            if d.abs() < min_det {
-                return None;
-            }
-            let mut out = [0.0; 3];
+            let mut out = [zero; 3];
             for (col, o) in out.iter_mut().enumerate() {
                 let mut a = *mat;
                 for row in 0..3 {
                     a[row][col] = b[row];
                 }
-                *o = det3(&a) / d;
+                *o = det3(&a).checked_div(d)?;
             }
             Some(out)
         }
@@ -201,14 +256,17 @@ fn solve(mat: &[[f64; 3]; 3], g0: &[f64; 3], m: usize, min_det: f64) -> Option<[
 
 #[cfg(test)]
 mod tests {
-    //! `163:9 delete match arm 1 in solve` (issue 13) only costs tightness: every edge system
-    //! becomes unsolvable, so the test returns `false` unless each ball pair is either of
-    //! one strict sign on the edge or flat (within `eta / 8`) on it. Then with `j` the lowest
-    //! power at one end, `pow_j - eta / 8 <= f <= pow_j` on the whole edge and `pow_j` is convex,
-    //! so `f < -eta + eta / 8` on every edge (the vertices have `f < -eta`), and the triangle
-    //! and tetrahedron candidates are tested as before: no uncovered simplex is called
-    //! covered. The soundness suite catches it anyway, by its count of covered claims.
     use super::*;
+
+    fn sub(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
+        [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+    }
+    fn dot(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+        a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+    }
+    fn norm2(a: &[f64; 3]) -> f64 {
+        dot(a, a)
+    }
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
