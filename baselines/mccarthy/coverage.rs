@@ -50,8 +50,7 @@ pub fn simplex_covered(xs: &[[f64; 3]], rs: &[f64]) -> bool {
     let k = xs.len();
     debug_assert!(k == 3 || k == 4);
     debug_assert_eq!(rs.len(), k);
-    if rs.iter().any(|&r| !r.is_finite() || r <= 0.0)
-        || xs.iter().flatten().any(|c| !c.is_finite())
+    if rs.iter().any(|&r| !r.is_finite() || r <= 0.0) || xs.iter().flatten().any(|c| !c.is_finite())
     {
         return false;
     }
