@@ -65,13 +65,20 @@ pub fn simplex_covered(xs: &[[f64; 3]], rs: &[f64]) -> bool {
         r2[l] = pt(rs[l]).sqr();
         corners[l] = xs[l].map(pt);
     }
-    // pow[i][l]: an enclosure of pow_i at vertex l.
+    // pow[i][l]: an enclosure of pow_i at vertex l (`|x_l - x_i|^2` once per pair; 0 at the
+    // ball's own centre).
     let mut pow = [[pt(0.0); 4]; 4];
     for i in 0..k {
-        for l in 0..k {
-            pow[i][l] = power(&corners[l], &xs[i], r2[i]);
+        pow[i][i] = -r2[i];
+        for l in (i + 1)..k {
+            let d2 = power(&corners[l], &xs[i], pt(0.0));
+            pow[i][l] = d2 - r2[i];
+            pow[l][i] = d2 - r2[l];
             // Overflow (coordinates near f64::MAX) certifies nothing.
-            if pow[i][l].lo.is_nan() || pow[i][l].hi.is_nan() {
+            if [pow[i][l], pow[l][i]]
+                .iter()
+                .any(|v| v.lo.is_nan() || v.hi.is_nan())
+            {
                 return false;
             }
         }
