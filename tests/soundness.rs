@@ -1622,6 +1622,41 @@ fn random_simplex(
     (xs, d2)
 }
 
+/// A McCarthy sample of radius `<= 0` is free, so no simplex with it as a vertex is covered,
+/// whatever the other balls hold: a radius of 0 or below (or not finite) refuses the cover even
+/// when its square would make a large ball (`-10` squares to the radius `10` ball's 100).
+#[test]
+fn mccarthy_cover_test_refuses_a_free_vertex() {
+    use cagebench::baselines::mccarthy::coverage::simplex_covered;
+    let xs = [
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.0, 0.0, 1.0],
+    ];
+    // The control: one ball of radius 10 holds the whole tetrahedron.
+    assert!(simplex_covered(&xs, &[10.0, 0.1, 0.1, 0.1]));
+    for bad in [
+        0.0,
+        -0.0,
+        -10.0,
+        -1e-300,
+        f64::NAN,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    ] {
+        for v in 0..4 {
+            let mut rs = [10.0; 4];
+            rs[v] = bad;
+            assert!(!simplex_covered(&xs, &rs), "radius {bad} at vertex {v}");
+            if v < 3 {
+                let face = simplex_covered(&xs[..3], &rs[..3]);
+                assert!(!face, "radius {bad} at face vertex {v}");
+            }
+        }
+    }
+}
+
 /// The McCarthy one-ball shortcut needs every vertex inside the ball with its margin: a
 /// simplex whose farthest vertex lies just outside the big ball of another vertex (by half
 /// the margin), the other balls tiny, has free points near that vertex, and must not be
