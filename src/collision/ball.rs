@@ -129,10 +129,16 @@ impl BallModel {
     /// Every obstacle disc whose centre lies within `dist` of `c` (and possibly a few more:
     /// the search radius carries a relative margin against rounding). Non-allocating.
     pub fn obstacles_near<'a>(&'a self, c: &P2, dist: f64) -> impl Iterator<Item = &'a Disc> {
+        self.obstacle_indices_near(c, dist)
+            .map(|k| &self.obstacles[k])
+    }
+
+    /// [`Self::obstacles_near`] as indices into [`Self::obstacles`].
+    pub fn obstacle_indices_near(&self, c: &P2, dist: f64) -> impl Iterator<Item = usize> + '_ {
         let reach = dist.max(0.0) * (1.0 + 1e-9) + 1e-300;
         self.tree
             .locate_within_distance([c.x, c.y], reach * reach)
-            .map(|e| &self.obstacles[e.data])
+            .map(|e| e.data)
     }
 
     /// Every obstacle disc whose centre lies within `dist` of the closed triangle `t` (and

@@ -11,6 +11,7 @@ pub mod boundary;
 pub mod buried;
 pub mod cells;
 pub mod check;
+pub mod exposed;
 pub mod filtration;
 pub mod graph;
 pub mod partition;
@@ -626,7 +627,7 @@ impl SlicePrepared {
                 ],
                 ball: OnceLock::new(),
                 volume_ball: OnceLock::new(),
-                volume_arcs: OnceLock::new(),
+                volume_union: OnceLock::new(),
                 pruner,
             },
             filt,

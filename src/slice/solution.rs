@@ -1,9 +1,9 @@
 //! The built slice approximation: locating configurations, components, volume bounds, and the
 //! per-slice views for rendering and checking.
 
-use super::cells::{merge_duplicates, SliceCells, SliceFree};
+use super::cells::{merge_duplicates, FreeTriangle, SliceCells, SliceFree};
 use super::graph::{orient, triangle_tree, TriEntry};
-use super::partition::Partition;
+use super::partition::{Partition, SliceInterval};
 use super::volume::VolumeGeometry;
 use crate::collision::BallModel;
 use crate::error::Result;
@@ -34,9 +34,9 @@ pub struct SliceSolution {
     /// The ball model without the obstacles certainly buried for the volume bounds
     /// ([`super::buried`]), built on first use.
     pub(crate) volume_ball: OnceLock<BallModel>,
-    /// The boundary arcs of each object disc's union of collision discs
-    /// ([`super::sweep::BoundaryArcs`]), built on first use.
-    pub(crate) volume_arcs: OnceLock<super::sweep::BoundaryArcs>,
+    /// The arcs of each object disc's union of collision discs
+    /// ([`super::exposed::UnionArcs`]), built on first use.
+    pub(crate) volume_union: OnceLock<super::exposed::UnionArcs>,
     pub(crate) pruner: super::Pruner,
 }
 
@@ -66,6 +66,37 @@ pub struct SliceView {
 }
 
 impl SliceSolution {
+    /// Calls `f` with the volume geometry (at refinement `refine`) for every slice where
+    /// component `id` has free triangles, with the slice and those triangles.
+    fn each_slice_of(
+        &self,
+        id: usize,
+        refine: u32,
+        mut f: impl FnMut(&VolumeGeometry, &SliceInterval, &mut dyn Iterator<Item = &FreeTriangle>),
+    ) {
+        let ball = self.volume_ball();
+        let union = self
+            .volume_union
+            .get_or_init(|| super::exposed::UnionArcs::new(ball, &self.object, self.tol));
+        let geo = VolumeGeometry {
+            ball,
+            union,
+            object: &self.object,
+            tol: self.tol,
+            refine,
+        };
+        for (k, free) in self.slices.iter().enumerate() {
+            let off = self.offsets[k];
+            let mine: Vec<bool> = (0..free.n_comps as usize)
+                .map(|c| self.global[off + c] == id)
+                .collect();
+            if mine.iter().any(|&b| b) {
+                let mut tris = free.triangles.iter().filter(|t| mine[t.comp as usize]);
+                f(&geo, &self.partition.slices[k], &mut tris);
+            }
+        }
+    }
+
     pub fn partition(&self) -> &Partition {
         &self.partition
     }
@@ -247,36 +278,15 @@ impl Solution for SliceSolution {
         if id == self.infinity || id >= self.n_components {
             return None;
         }
-        let ball = self.volume_ball();
-        let arcs = self
-            .volume_arcs
-            .get_or_init(|| super::sweep::BoundaryArcs::new(ball, &self.object, self.tol));
-        let geo = VolumeGeometry {
-            ball,
-            arcs,
-            object: &self.object,
-            tol: self.tol,
-            refine: self.volume_refine,
-        };
         let mut lower = 0.0;
         let mut upper = 0.0;
         let mut slices = 0usize;
-        for (k, free) in self.slices.iter().enumerate() {
-            let off = self.offsets[k];
-            let mine: Vec<bool> = (0..free.n_comps as usize)
-                .map(|c| self.global[off + c] == id)
-                .collect();
-            if !mine.iter().any(|&b| b) {
-                continue;
-            }
-            let v = geo.slice_volume(
-                &self.partition.slices[k],
-                free.triangles.iter().filter(|t| mine[t.comp as usize]),
-            );
+        self.each_slice_of(id, self.volume_refine, |geo, sl, tris| {
+            let v = geo.slice_volume(sl, tris);
             lower += v.lower;
             upper += v.upper;
             slices += 1;
-        }
+        });
         // A sum of `slices` non-negative terms: relative error at most `slices` eps.
         let rel = 2.0 * (slices as f64 + 1.0) * f64::EPSILON;
         Some(VolumeBounds {
@@ -307,5 +317,20 @@ impl Solution for SliceSolution {
             "components": self.n_components,
             "shrink": self.partition.shrink,
         })
+    }
+}
+
+#[cfg(test)]
+impl SliceSolution {
+    /// For tests: per slice of component `id`, [`VolumeGeometry::areas_at_middle`].
+    pub(crate) fn areas_at_middles(
+        &self,
+        id: usize,
+    ) -> Vec<(Option<super::volume::AreaBounds>, super::volume::AreaBounds)> {
+        let mut out = Vec::new();
+        self.each_slice_of(id, 0, |geo, sl, tris| {
+            out.push(geo.areas_at_middle(sl, tris))
+        });
+        out
     }
 }

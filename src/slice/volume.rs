@@ -35,6 +35,13 @@
 //! band per unit of boundary at a quarter of `h^2`, and the nested combination below keeps
 //! every level inside its parent.
 //!
+//! **Areas from the exposed arcs.** `A(psi)` and the band come from one pass over the union's
+//! exposed arcs near the region ([`super::exposed`]): by Green's theorem, once the region's
+//! boundary is certified inside the union, `A(psi)` is a sum over the exposed arcs inside the
+//! region, with explicit error bounds. Where that certificate fails, the per-triangle areas
+//! below are used instead (with the discs grown by the centres' error too and the annuli of
+//! [`super::exposed`] added to the upper side, for the union the band sweeps).
+//!
 //! **Areas of a triangle minus a union of discs.** Each triangle is cut by longest-edge-free
 //! 4-way midpoint subdivision until a cell is free of every disc, inside one disc, or touched by
 //! at most [`POWER_CLIP_MAX`] discs (every other one farther from the cell than its radius +
@@ -76,12 +83,13 @@
 //! clamped at 0.
 
 use super::cells::FreeTriangle;
+use super::exposed::{exposed_pass, ExposedScratch, RegionBoundary, UnionArcs, UnionDisc};
 use super::partition::SliceInterval;
-use super::sweep::{band, BandScratch, BoundaryArcs, SweptCircle};
 use crate::collision::BallModel;
 use crate::geometry::{point_box_distance2, point_triangle_distance2, Disc, PointBins};
 use rstar::primitives::{GeomWithData, Rectangle};
 use rstar::{RTree, AABB};
+use std::cell::OnceCell;
 
 /// Largest accepted `volume_refine`.
 pub const MAX_VOLUME_REFINE: u32 = 10;
@@ -676,8 +684,8 @@ fn cell_minus_discs(
 pub struct VolumeGeometry<'a> {
     /// The obstacles without those certainly buried ([`super::buried`]).
     pub ball: &'a BallModel,
-    /// The boundary arcs of `ball` per object disc.
-    pub arcs: &'a BoundaryArcs,
+    /// The arcs of each object disc's union of collision discs (grown by `tol`).
+    pub union: &'a UnionArcs,
     pub object: &'a [Disc],
     pub tol: f64,
     /// `volume_refine`: depth of the sub-interval tree.
@@ -690,14 +698,17 @@ impl VolumeGeometry<'_> {
     /// `|Y|` ([`Self::arms`]). The obstacles near the triangles are binned once
     /// ([`PointBins`]); each triangle then tests those of the cells its reach meets. Also
     /// returns the union of the lists, each pair once (the collision discs whose boundaries
-    /// may sweep).
+    /// may sweep). With `per_triangle` false only the union is built (the same pairs in the
+    /// same order: a pair enters it at the first triangle it touches), and a pair already in
+    /// it is not tested again.
     fn pairs_near(
         &self,
         tris: &[[[f64; 2]; 3]],
         sl: &SliceInterval,
         arms: &[Arm],
+        per_triangle: bool,
     ) -> (Vec<Vec<Pair>>, Vec<Pair>) {
-        let mut out = vec![Vec::new(); tris.len()];
+        let mut out = vec![Vec::new(); if per_triangle { tris.len() } else { 0 }];
         let mut all = Vec::new();
         if tris.is_empty() || self.object.is_empty() {
             return (out, all);
@@ -742,13 +753,16 @@ impl VolumeGeometry<'_> {
         let bins = PointBins::new(&centres, e_max);
         // Per object disc and near obstacle, whether the pair is in `all` yet.
         let mut seen = vec![false; near.len() * self.object.len()];
-        for (t, pairs) in tris.iter().zip(&mut out) {
+        for (ti, t) in tris.iter().enumerate() {
             for (obj, ((d, arm), &e)) in self.object.iter().zip(arms).zip(&reach).enumerate() {
                 let moved = t.map(|v| [v[0] + arm.rot[0], v[1] + arm.rot[1]]);
                 let (a, b) = super::graph::tri_box(&moved);
                 let pad = e * (1.0 + 1e-9);
                 let (qlo, qhi) = ([a[0] - pad, a[1] - pad], [b[0] + pad, b[1] + pad]);
                 for i in bins.in_box(qlo, qhi) {
+                    if !per_triangle && seen[obj * near.len() + i as usize] {
+                        continue;
+                    }
                     let c = centres[i as usize];
                     // Outside the padded box is farther than the reach (and a cheap test);
                     // within reach of a vertex is within reach of the triangle.
@@ -770,7 +784,9 @@ impl VolumeGeometry<'_> {
                         obj: obj as u32,
                         ob: k as u32,
                     };
-                    pairs.push(pair);
+                    if per_triangle {
+                        out[ti].push(pair);
+                    }
                     let first = &mut seen[obj * near.len() + i as usize];
                     if !*first {
                         *first = true;
@@ -805,17 +821,69 @@ impl VolumeGeometry<'_> {
         sl: &SliceInterval,
         tris: impl Iterator<Item = &'t FreeTriangle>,
     ) -> SliceVolume {
+        self.with_ctx(sl, tris, |ctx| self.node(ctx, 0, 0))
+    }
+
+    /// Runs `f` on what every node of the sub-interval tree of `sl` shares.
+    fn with_ctx<'t, R>(
+        &self,
+        sl: &SliceInterval,
+        tris: impl Iterator<Item = &'t FreeTriangle>,
+        f: impl FnOnce(&SliceCtx) -> R,
+    ) -> R {
         let tris: Vec<[[f64; 2]; 3]> = tris.map(|t| t.p).collect();
         let arms = self.arms(sl);
-        let (pairs, all) = self.pairs_near(&tris, sl, &arms);
+        let (_, all) = self.pairs_near(&tris, sl, &arms, false);
         let ctx = SliceCtx {
             sl,
             tris: &tris,
-            pairs: &pairs,
+            arms: &arms,
+            pairs: OnceCell::new(),
             all: &all,
             index: TriangleIndex::new(&tris),
+            boundary: RegionBoundary::new(&tris),
         };
-        self.node(&ctx, 0, 0)
+        f(&ctx)
+    }
+
+    /// For tests: at the middle of `sl`, the area bounds from the exposed arcs (`None` where
+    /// they fall back) and from the triangles, both for the union the band sweeps.
+    #[cfg(test)]
+    pub(super) fn areas_at_middle<'t>(
+        &self,
+        sl: &SliceInterval,
+        tris: impl Iterator<Item = &'t FreeTriangle>,
+    ) -> (Option<AreaBounds>, AreaBounds) {
+        self.with_ctx(sl, tris, |ctx| self.areas_at_psi(ctx))
+    }
+
+    #[cfg(test)]
+    fn areas_at_psi(&self, ctx: &SliceCtx) -> (Option<AreaBounds>, AreaBounds) {
+        let sl = ctx.sl;
+        let (s, co) = (0.5 * (sl.lo + sl.hi)).sin_cos();
+        let centre = |x: [f64; 2], y: [f64; 2]| {
+            [x[0] - (co * y[0] - s * y[1]), x[1] - (s * y[0] + co * y[1])]
+        };
+        let (discs, ae) = union_discs(ctx.all, &centre);
+        let (_, green, annuli) = exposed_pass(
+            &discs,
+            self.union,
+            &self.arms_at((s, co)),
+            0.5 * sl.width(),
+            self.tol,
+            ae,
+            &ctx.index,
+            &ctx.boundary,
+            &mut ExposedScratch::default(),
+        );
+        let t = self.triangle_areas(ctx, &centre, self.tol, 2.0 * ae, BASE_CELL_DEPTH);
+        (
+            green,
+            AreaBounds {
+                lower: t.lower,
+                upper: t.upper + annuli,
+            },
+        )
     }
 
     /// Node `j` of depth `a` of the sub-interval tree of `sl`, combined with its subtree.
@@ -829,6 +897,51 @@ impl VolumeGeometry<'_> {
         SliceVolume {
             lower: own.lower.max(l.lower + r.lower),
             upper: own.upper.min(r.upper + l.upper),
+        }
+    }
+
+    /// Bounds on `area(T minus C(psi))` summed over the triangles, each by [`cell_minus_discs`]
+    /// with the pairs that may touch it (`centre` maps a pair to its collision centre at psi).
+    fn triangle_areas(
+        &self,
+        ctx: &SliceCtx,
+        centre: &dyn Fn([f64; 2], [f64; 2]) -> [f64; 2],
+        tol: f64,
+        grow: f64,
+        depth: u32,
+    ) -> AreaBounds {
+        let mut acc = Acc::default();
+        let mut grown = Vec::new();
+        let mut idx: Vec<u32> = Vec::new();
+        // pool[0] serves the root cell (depth `depth`), pool[depth] the deepest.
+        let mut pool: Vec<Vec<u32>> = vec![Vec::new(); depth as usize + 1];
+        let mut scratch = Scratch::default();
+        let pairs = ctx
+            .pairs
+            .get_or_init(|| self.pairs_near(ctx.tris, ctx.sl, ctx.arms, true).0);
+        for (t, ps) in ctx.tris.iter().zip(pairs) {
+            grown.clear();
+            grown.extend(ps.iter().map(|p| Circle {
+                q: centre(p.x, p.y),
+                rho: p.r + tol + grow,
+            }));
+            idx.clear();
+            idx.extend(0..grown.len() as u32);
+            // The lower side with the discs grown by tol, the upper with them shrunk by tol.
+            cell_minus_discs(
+                t,
+                &grown,
+                &idx,
+                depth,
+                tol,
+                &mut pool,
+                &mut scratch,
+                &mut acc,
+            );
+        }
+        AreaBounds {
+            lower: ((acc.lower - acc.err) * (1.0 - 2.0 * acc.terms as f64 * EPS)).max(0.0),
+            upper: (acc.upper + acc.err) * (1.0 + 2.0 * acc.terms as f64 * EPS),
         }
     }
 
@@ -849,61 +962,48 @@ impl VolumeGeometry<'_> {
         let centre = |x: [f64; 2], y: [f64; 2]| {
             [x[0] - (co * y[0] - s * y[1]), x[1] - (s * y[0] + co * y[1])]
         };
-        let depth = BASE_CELL_DEPTH + CELL_DEPTH_STEP * a;
-        let mut acc = Acc::default();
-        let mut grown = Vec::new();
-        let mut idx: Vec<u32> = Vec::new();
-        // pool[0] serves the root cell (depth `depth`), pool[depth] the deepest.
-        let mut pool: Vec<Vec<u32>> = vec![Vec::new(); depth as usize + 1];
-        let mut scratch = Scratch::default();
         let mut area = 0.0;
-        for (t, ps) in ctx.tris.iter().zip(ctx.pairs) {
+        for t in ctx.tris {
             area += tri_area(t) + 4.0 * EPS * magnitude(t) * perimeter(t);
-            grown.clear();
-            grown.extend(ps.iter().map(|p| Circle {
-                q: centre(p.x, p.y),
-                rho: p.r + self.tol,
-            }));
-            idx.clear();
-            idx.extend(0..grown.len() as u32);
-            // The lower side with the discs grown by tol, the upper with them shrunk by tol.
-            cell_minus_discs(
-                t,
-                &grown,
-                &idx,
-                depth,
-                self.tol,
-                &mut pool,
-                &mut scratch,
-                &mut acc,
-            );
         }
-        let lower = ((acc.lower - acc.err) * (1.0 - 2.0 * acc.terms as f64 * EPS)).max(0.0);
-        let upper = (acc.upper + acc.err) * (1.0 + 2.0 * acc.terms as f64 * EPS);
-        let circles: Vec<SweptCircle> = ctx
-            .all
-            .iter()
-            .map(|p| SweptCircle {
-                q: centre(p.x, p.y),
-                rho: p.r,
-                group: p.obj,
-                arcs: self.arcs.arcs(p.obj as usize, p.ob as usize),
-            })
-            .collect();
-        let groups = self.arms_at((s, co));
-        let b = band(
-            &circles,
-            &groups,
-            h,
-            self.tol,
-            &ctx.index,
-            &mut BandScratch::default(),
-        );
+        let (discs, ae) = union_discs(ctx.all, &centre);
         let total = ctx.tris.len() as f64;
-        let lo = lower * (width - slack).max(0.0) * (1.0 - 2.0 * EPS) - b.loss;
-        let hi = upper * (width + slack) * (1.0 + 2.0 * EPS) + b.gain;
         // No more than the triangles' whole area over the whole sub-interval.
         let trivial = area * (1.0 + 2.0 * total * EPS) * (width + slack) * (1.0 + 2.0 * EPS);
+        // The arguments below need the centres within `tol / 4` of `X - Rot(psi) Y` (true for
+        // a scene's tolerance, about 45 units in the last place of its coordinates, or more).
+        let tol = self.tol;
+        if ae.is_nan() || tol.is_nan() || 4.0 * ae > tol {
+            return SliceVolume {
+                lower: 0.0,
+                upper: trivial,
+            };
+        }
+        let groups = self.arms_at((s, co));
+        let (b, green, annuli) = exposed_pass(
+            &discs,
+            self.union,
+            &groups,
+            h,
+            tol,
+            ae,
+            &ctx.index,
+            &ctx.boundary,
+            &mut ExposedScratch::default(),
+        );
+        // The area at psi from the union's exposed arcs; where that cannot be certified, from
+        // the triangles one by one, with the discs grown by the centres' error too (so they
+        // hold those of the band's union) and the annuli added to the upper side.
+        let AreaBounds { lower, upper } = green.unwrap_or_else(|| {
+            let depth = BASE_CELL_DEPTH + CELL_DEPTH_STEP * a;
+            let t = self.triangle_areas(ctx, &centre, tol, 2.0 * ae, depth);
+            AreaBounds {
+                lower: t.lower,
+                upper: (t.upper + annuli) * (1.0 + 2.0 * EPS),
+            }
+        });
+        let lo = lower * (width - slack).max(0.0) * (1.0 - 2.0 * EPS) - b.loss;
+        let hi = upper * (width + slack) * (1.0 + 2.0 * EPS) + b.gain;
         SliceVolume {
             lower: (lo * (1.0 - 4.0 * EPS)).max(0.0),
             upper: (hi * (1.0 + 4.0 * EPS)).min(trivial),
@@ -911,15 +1011,43 @@ impl VolumeGeometry<'_> {
     }
 }
 
+/// The collision discs of `pairs` at an orientation (`centre` maps a pair to its computed
+/// centre there), and a bound on each coordinate's error against `X - Rot(psi) Y` (the
+/// rotation's and the difference's rounding).
+fn union_discs(
+    pairs: &[Pair],
+    centre: &dyn Fn([f64; 2], [f64; 2]) -> [f64; 2],
+) -> (Vec<UnionDisc>, f64) {
+    let discs = pairs
+        .iter()
+        .map(|p| UnionDisc {
+            q: centre(p.x, p.y),
+            r: p.r,
+            obj: p.obj,
+            ob: p.ob,
+        })
+        .collect();
+    let ae = 8.0
+        * EPS
+        * pairs
+            .iter()
+            .map(|p| p.x[0].abs().max(p.x[1].abs()) + p.y[0].hypot(p.y[1]))
+            .fold(0.0, f64::max);
+    (discs, ae)
+}
+
 /// What every node of one slice's sub-interval tree shares.
 struct SliceCtx<'s> {
     sl: &'s SliceInterval,
     tris: &'s [[[f64; 2]; 3]],
-    /// Per triangle, the pairs that may touch it.
-    pairs: &'s [Vec<Pair>],
+    arms: &'s [Arm],
+    /// Per triangle, the pairs that may touch it (only if some node needs the per-triangle
+    /// areas).
+    pairs: OnceCell<Vec<Vec<Pair>>>,
     /// The union of `pairs`, each pair once.
     all: &'s [Pair],
     index: TriangleIndex,
+    boundary: RegionBoundary,
 }
 
 type TriangleBox = GeomWithData<Rectangle<[f64; 2]>, [[f64; 2]; 3]>;
@@ -1428,10 +1556,10 @@ mod tests {
             ];
             let ball = BallModel::from_discs(obstacles.clone(), object.clone());
             let tol = if off > 0.0 { 1e-7 } else { 1e-9 };
-            let arcs = BoundaryArcs::new(&ball, &object, tol);
+            let union = UnionArcs::new(&ball, &object, tol);
             let geo = VolumeGeometry {
                 ball: &ball,
-                arcs: &arcs,
+                union: &union,
                 object: &object,
                 tol,
                 refine: 0,
@@ -1461,12 +1589,20 @@ mod tests {
                     })
                 })
                 .collect();
-            let (mut found, all) = geo.pairs_near(&tris, &sl, &arms);
+            let (mut found, all) = geo.pairs_near(&tris, &sl, &arms, true);
+            let (none, only) = geo.pairs_near(&tris, &sl, &arms, false);
+            assert!(none.is_empty());
+            let key = |p: &Pair| (p.obj, p.ob);
+            assert_eq!(
+                only.iter().map(key).collect::<Vec<_>>(),
+                all.iter().map(key).collect::<Vec<_>>(),
+                "the union alone: the same pairs in the same order"
+            );
             let union: std::collections::BTreeSet<(u32, u32)> =
                 found.iter().flatten().map(|p| (p.obj, p.ob)).collect();
             assert_eq!(all.len(), union.len(), "each pair once");
             assert!(all.iter().all(|p| union.contains(&(p.obj, p.ob))));
-            found[0] = geo.pairs_near(&tris[..1], &sl, &arms).0.remove(0);
+            found[0] = geo.pairs_near(&tris[..1], &sl, &arms, true).0.remove(0);
             for (t, pairs) in tris.iter().zip(&found) {
                 let t = *t;
                 let got: std::collections::BTreeSet<[u64; 4]> = pairs
@@ -1529,10 +1665,10 @@ mod tests {
     ) -> f64 {
         let ball = BallModel::from_discs(obstacles, object.to_vec());
         let tol = if off > 0.0 { 1e-8 } else { 1e-11 };
-        let arcs = BoundaryArcs::new(&ball, object, tol);
+        let union = UnionArcs::new(&ball, object, tol);
         let geo = VolumeGeometry {
             ball: &ball,
-            arcs: &arcs,
+            union: &union,
             object,
             tol,
             refine: 0,

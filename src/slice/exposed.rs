@@ -1,0 +1,1128 @@
+//! The area of a component's region minus the collision discs, from the union's exposed arcs
+//! (Green's theorem; METHOD.md section 3, issue 16).
+//!
+//! At an orientation `psi`, let `U` be the union of the discs `B(q_ij, r_i + R_j + tol)` over
+//! the obstacle discs `j` and object discs `i`, with `q_ij` the computed `X_j - Rot(psi) Y_i`
+//! (within a few units in the last place of the exact one, far below `tol`). `T` is the component's region in the slice (the union
+//! of its free triangles). If the boundary of `T` lies inside `U`, every component ("pocket")
+//! of the plane minus `U` lies either inside `T` or outside it, and a pocket's boundary is made
+//! of arcs of the circles that no other disc holds: traversed with `U` on the left
+//! (counter-clockwise about each disc's centre), those arcs wind clockwise about the pocket.
+//! So, by Green's theorem, `area(T minus U) = - sum over exposed arcs inside T of
+//! 1/2 integral (x dy - y dx)`, and an arc from angle `a` to `b` of the circle `(c, rho)`
+//! (relative to an origin near `T`) contributes
+//! `1/2 (rho (c_x (sin b - sin a) - c_y (cos b - cos a)) + rho^2 (b - a))`.
+//! The work is per exposed arc near `T`, which grows with the component's boundary, not with
+//! its area or with the number of discs buried in the walls; the same pass gives the swept
+//! band, which needs the same arcs and the same neighbours.
+//!
+//! **Which arcs are exposed.** The discs of one object disc translate together, so the arcs of
+//! each circle that no other disc of the same object disc holds are computed once per
+//! solution ([`UnionArcs`], in the obstacles' frame, with the rounding of the centres at any
+//! orientation as an error of their differences); at `psi` only the discs of the other object
+//! discs are tested. Every covered interval `[alpha - g, alpha + g]` comes with a bound `e` on
+//! the error of its ends ([`Gap::cover`]): `alpha` from `atan2` of the centres' difference,
+//! `g` from `acos` of the law of cosines (with `rho^2 - r^2` as a product), whose argument's
+//! error `dc` gives `|dg| <= min(dc / sqrt(1 - (|c| + dc)^2), (pi / sqrt 2) sqrt(dc))` (the
+//! derivative bound; `acos` is 1/2-Hölder with that constant). The interval is recorded
+//! shrunk by `e`, so it lies inside the exact one and the computed exposed set `E'` holds the
+//! exact one `E`; `E' minus E` has total angle at most `4 e` per covering disc. Decisions that
+//! need no bound (certainly disjoint, certainly holding the whole circle, certainly inside it)
+//! carry a relative margin; of two equal discs (equal computed centres and radii: equal at
+//! every orientation) the later is left out.
+//!
+//! **Which arcs are inside `T`.** Only the pieces of each circle's own arcs within reach of
+//! `T` are kept (the band needs those within the sweep's reach). Each exposed arc is cut in
+//! halves until every piece is farther from the boundary of `T` than its half-length plus a
+//! margin `m` (the rounding of the pieces and distances), and a piece counts when its
+//! midpoint lies in `T`. Because `E'` holds `E`, no exact exposed arc crosses the boundary of
+//! `T` where no piece is near it; with every boundary vertex of `T` certainly inside a disc,
+//! each boundary edge then lies in `U` (leaving it would cross an exposed arc). A piece still
+//! near the boundary when shorter than `m`, a boundary vertex not certainly inside, too many
+//! pieces, or anything not finite makes the caller fall back to the per-triangle areas of
+//! [`super::volume`].
+//!
+//! **Error.** The integrand of an arc's contribution is `1/2 rho (rho + c . n)`, so `E' minus
+//! E` changes the sum by at most `1/2 rho (rho + |c|)` times its angle, per circle; each
+//! piece's contribution carries its rounding and the sum its relative `2 n eps`. The union is
+//! that of the computed centres (exact numbers, so their differences' errors are relative);
+//! the band's union has the exact centres `X - Rot(psi) Y`, within `ae` (a few units in the
+//! last place of the coordinates) of them, so both lie between the computed discs grown and
+//! shrunk by `2 ae`, and the bounds move by those annuli. The lower bound is the area minus
+//! the error; the upper adds the error and the annuli the `2 tol` shrink frees,
+//! `4 pi (r + R) tol` per disc near `T`.
+//!
+//! **The band in the same pass.** The swept band of [`super::sweep`] integrates over the same
+//! circles' own arcs near `T` (within the sweep's reach), minus what the discs of the other
+//! object discs shrunk by the sweep's reach hold: the same centres' differences, two more
+//! radii. Its union is `W(theta)`, the discs `B(X_j - Rot(theta) Y_i, r_i + R_j + tol)`,
+//! which translate rigidly per object disc and hold the exact collision discs; so
+//! `integral over V of area(T minus C(theta))` lies between `|V| area(T minus W(psi)) - loss`
+//! and `|V| (area(T minus W(psi)) + annuli) + gain` (the discs shrunk by `2 tol` lie in the
+//! exact ones and differ from `W` by the annuli at every orientation).
+
+use super::sweep::{abs_sin_integral, Band};
+use super::volume::{point_near_triangles, AreaBounds, Arm, TriangleIndex};
+use crate::collision::BallModel;
+use crate::geometry::{point_box_distance2, Disc, PointBins, P2};
+use rstar::primitives::{GeomWithData, Rectangle};
+use rstar::{RTree, AABB};
+use std::f64::consts::{FRAC_1_SQRT_2, FRAC_PI_2, PI, TAU};
+
+const EPS: f64 = f64::EPSILON;
+
+/// How a disc covers a circle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Cover {
+    /// Certainly no arc of positive length.
+    Nothing,
+    /// Certainly the whole circle.
+    All,
+    /// The same disc (equal centres and radii): one of the two is left out.
+    Same,
+    /// The angles within `half` of the direction to the disc's centre ([`Gap::dir`]), each
+    /// end within `err` of the exact one.
+    Arc { half: f64, err: f64 },
+}
+
+/// The difference `c - q` of a circle's centre `q` and a disc's centre `c`, for [`Gap::cover`]
+/// at several radii.
+struct Gap {
+    dx: f64,
+    dy: f64,
+    d2: f64,
+    d: f64,
+    /// A bound on `|d - exact distance|`.
+    dd: f64,
+    /// A bound on the absolute error of each coordinate of the difference (0 when both
+    /// centres are exact).
+    ae: f64,
+}
+
+impl Gap {
+    fn new(q: [f64; 2], c: [f64; 2], ae: f64) -> Self {
+        let (dx, dy) = (c[0] - q[0], c[1] - q[1]);
+        let d2 = dx * dx + dy * dy;
+        let d = d2.sqrt();
+        Self {
+            dx,
+            dy,
+            d2,
+            d,
+            // The difference's rounding, its squares, the root.
+            dd: 4.0 * EPS * d + 2.0 * ae,
+            ae,
+        }
+    }
+
+    /// The same difference with the coordinates' error `ae`.
+    fn with_error(&self, ae: f64) -> Self {
+        Self {
+            dd: 4.0 * EPS * self.d + 2.0 * ae,
+            ae,
+            ..*self
+        }
+    }
+
+    /// The direction from the circle's centre to the disc's.
+    fn dir(&self) -> f64 {
+        self.dy.atan2(self.dx)
+    }
+
+    /// How the disc of radius `r` covers the circle of radius `rho`.
+    fn cover(&self, rho: f64, r: f64) -> Cover {
+        let Self { d2, d, dd, ae, .. } = *self;
+        if r.is_nan() || r <= 0.0 {
+            return Cover::Nothing;
+        }
+        if d2 == 0.0 {
+            // Equal computed centres stay equal at every orientation (the same operations on
+            // the same numbers); with exact centres, concentric.
+            if rho == r {
+                return Cover::Same;
+            }
+            if ae == 0.0 {
+                return if r > rho { Cover::All } else { Cover::Nothing };
+            }
+        }
+        let slack = 1.0 + 4.0 * EPS;
+        if (d - dd) >= (rho + r) * slack {
+            return Cover::Nothing;
+        }
+        if (d + dd + rho) * slack < r {
+            return Cover::All;
+        }
+        if (d + dd + r) * slack < rho {
+            return Cover::Nothing;
+        }
+        let unknown = Cover::Arc { half: PI, err: PI };
+        // The law of cosines with `rho^2 - r^2` as a product (no cancellation for nearly
+        // equal discs), and bounds on the errors of its numerator and denominator: the
+        // rounding of the operations, `|d^2 - exact| <= dd (2 d + dd)` and
+        // `|2 rho d - exact| <= 2 rho dd`.
+        let num = (rho - r) * (rho + r) + d2;
+        let den = 2.0 * rho * d;
+        let dnum = 8.0 * EPS * ((rho - r).abs() * (rho + r) + d2) + dd * (2.0 * d + dd);
+        let dden = 2.0 * rho * dd + 4.0 * EPS * den;
+        if dden.is_nan() || den.is_nan() || dden >= 0.5 * den {
+            return unknown;
+        }
+        let raw = num / den;
+        let dc =
+            ((dnum + raw.abs() * dden) / (den - dden) + 2.0 * EPS * raw.abs()) * (1.0 + 8.0 * EPS);
+        let c0 = raw.clamp(-1.0, 1.0);
+        let half = c0.acos();
+        let top = c0.abs() + dc;
+        let lip = if top < 1.0 {
+            dc / (1.0 - top * top).sqrt()
+        } else {
+            f64::INFINITY
+        };
+        let eg = lip.min(PI * FRAC_1_SQRT_2 * dc.sqrt()) + 4.0 * EPS;
+        // atan2 of a difference with these errors, and the ends' own rounding (`alpha -+ g`,
+        // the turn added when wrapping).
+        let err = eg + 16.0 * EPS + 2.0 * dd / d + 8.0 * EPS * TAU;
+        if err.is_nan() {
+            return unknown;
+        }
+        Cover::Arc {
+            half,
+            err: err.min(PI),
+        }
+    }
+}
+
+/// Pushes the angular interval(s) within `[0, 2 pi]` of `[dir - half, dir + half]` that meet
+/// the window `[w0, w1]` (others cannot cover what the caller keeps).
+fn push_interval(dir: f64, half: f64, [w0, w1]: [f64; 2], out: &mut Vec<[f64; 2]>) {
+    if half.is_nan() || half <= 0.0 {
+        return;
+    }
+    let mut push = |iv: [f64; 2]| {
+        if iv[0] <= w1 && iv[1] >= w0 {
+            out.push(iv);
+        }
+    };
+    if half >= PI {
+        push([0.0, TAU]);
+        return;
+    }
+    let mut lo = dir - half;
+    if lo < 0.0 {
+        lo += TAU;
+    }
+    let hi = lo + 2.0 * half;
+    if hi > TAU {
+        push([lo, TAU]);
+        push([0.0, hi - TAU]);
+    } else {
+        push([lo, hi]);
+    }
+}
+
+/// The complement in `[0, 2 pi]` of the union of `iv` (sorted in place), intersected with the
+/// sorted disjoint intervals `keep`, into `out`.
+fn free_within(iv: &mut [[f64; 2]], keep: &[[f64; 2]], out: &mut Vec<[f64; 2]>) {
+    iv.sort_unstable_by(|a, b| a[0].total_cmp(&b[0]));
+    // The gaps come in increasing order: `y` skips the kept intervals that end before one.
+    let mut y = 0;
+    let mut emit = |g0: f64, g1: f64| {
+        while y < keep.len() && keep[y][1] <= g0 {
+            y += 1;
+        }
+        for k in &keep[y..] {
+            if k[0] >= g1 {
+                break;
+            }
+            let (lo, hi) = (g0.max(k[0]), g1.min(k[1]));
+            if lo < hi {
+                out.push([lo, hi]);
+            }
+        }
+    };
+    let mut at = 0.0;
+    for s in iv.iter() {
+        if s[0] > at {
+            emit(at, s[0]);
+        }
+        at = f64::max(at, s[1]);
+    }
+    if at < TAU {
+        emit(at, TAU);
+    }
+}
+
+/// Per obstacle: offsets into the arcs, the error `s`; the arcs.
+type ArcSet = (Vec<u32>, Vec<f64>, Vec<[f64; 2]>);
+
+/// Per object disc `i` and obstacle disc `j`, the arcs of the circle of
+/// `B(X_j, r_i + R_j + tol)` that no other `B(X_k, r_i + R_k + tol)` holds (computed, with the
+/// bound `s` on the total angle they may be off by), in the obstacles' frame: the union of one
+/// object disc's collision discs only translates with the orientation. Object discs of equal
+/// radius share them.
+pub struct UnionArcs {
+    of_object: Vec<usize>,
+    /// Per distinct object radius: per obstacle, offsets into `arcs` and the error `s`.
+    sets: Vec<ArcSet>,
+}
+
+impl UnionArcs {
+    pub fn new(ball: &BallModel, object: &[Disc], tol: f64) -> Self {
+        let mut radii: Vec<f64> = Vec::new();
+        let mut of_object = Vec::with_capacity(object.len());
+        for d in object {
+            match radii.iter().position(|&r| r == d.r) {
+                Some(k) => of_object.push(k),
+                None => {
+                    of_object.push(radii.len());
+                    radii.push(d.r);
+                }
+            }
+        }
+        let obstacles = ball.obstacles();
+        let r_max = ball.max_obstacle_radius();
+        // At `psi` the centres are the rounded `X_j - v`: their differences are off from
+        // `X_j - X_k` by a few units in the last place of the coordinates.
+        let x_max = obstacles
+            .iter()
+            .map(|o| o.x.abs().max(o.y.abs()))
+            .fold(0.0, f64::max);
+        let y_max = object.iter().map(|d| d.x.hypot(d.y)).fold(0.0, f64::max);
+        let ae = 4.0 * EPS * (x_max + y_max) * (1.0 + 1e-9);
+        let mut iv = Vec::new();
+        let sets = radii
+            .iter()
+            .map(|&r| {
+                let mut start = Vec::with_capacity(obstacles.len() + 1);
+                let mut errs = Vec::with_capacity(obstacles.len());
+                let mut arcs = Vec::new();
+                start.push(0);
+                for (ko, o) in obstacles.iter().enumerate() {
+                    let (q, rho) = ([o.x, o.y], r + o.r + tol);
+                    iv.clear();
+                    let (mut all, mut s) = (false, 0.0);
+                    let near = ball
+                        .obstacle_indices_near(&P2::new(o.x, o.y), rho + r + r_max + tol)
+                        .map(|k| (k, &obstacles[k]));
+                    for (kb, b) in near {
+                        if kb == ko {
+                            continue;
+                        }
+                        let gap = Gap::new(q, [b.x, b.y], ae);
+                        match gap.cover(rho, r + b.r + tol) {
+                            Cover::Nothing => {}
+                            Cover::Same if kb > ko => {}
+                            Cover::All | Cover::Same => {
+                                all = true;
+                                break;
+                            }
+                            Cover::Arc { half, err } => {
+                                push_interval(gap.dir(), half - err, [0.0, TAU], &mut iv);
+                                s += 4.0 * err;
+                            }
+                        }
+                    }
+                    if all {
+                        s = 0.0;
+                    } else {
+                        free_within(&mut iv, &[[0.0, TAU]], &mut arcs);
+                    }
+                    errs.push(s);
+                    start.push(arcs.len() as u32);
+                }
+                (start, errs, arcs)
+            })
+            .collect();
+        Self { of_object, sets }
+    }
+
+    /// The arcs of object disc `obj`'s collision disc with obstacle `ob`, and their error.
+    fn arcs(&self, obj: usize, ob: usize) -> (&[[f64; 2]], f64) {
+        let (start, errs, arcs) = &self.sets[self.of_object[obj]];
+        (&arcs[start[ob] as usize..start[ob + 1] as usize], errs[ob])
+    }
+}
+
+type EdgeBox = GeomWithData<Rectangle<[f64; 2]>, [[f64; 2]; 2]>;
+
+/// The boundary of a component's region in one slice: the edges of its triangles that no other
+/// of its triangles shares, and their vertices.
+pub(super) struct RegionBoundary {
+    edges: RTree<EdgeBox>,
+    vertices: Vec<[f64; 2]>,
+    /// The largest absolute coordinate of the triangles.
+    magnitude: f64,
+    /// The centre of their bounding box.
+    origin: [f64; 2],
+    /// A coarse grid over the triangles' bounding box: `lo`, cell size, cells per side, and
+    /// per cell the number of cells at or below-left of it that some triangle's box meets
+    /// (a summed-area table, so a box query is four lookups).
+    grid: ([f64; 2], f64, usize, Vec<u32>),
+}
+
+impl RegionBoundary {
+    pub(super) fn new(tris: &[[[f64; 2]; 3]]) -> Self {
+        let key = |p: [f64; 2]| (p[0].to_bits(), p[1].to_bits());
+        let mut edges: Vec<([f64; 2], [f64; 2])> = Vec::with_capacity(3 * tris.len());
+        for t in tris {
+            for k in 0..3 {
+                let (a, b) = (t[k], t[(k + 1) % 3]);
+                edges.push(if key(a) <= key(b) { (a, b) } else { (b, a) });
+            }
+        }
+        edges.sort_unstable_by_key(|&(a, b)| (key(a), key(b)));
+        let mut once = Vec::new();
+        let mut i = 0;
+        while i < edges.len() {
+            let mut j = i + 1;
+            while j < edges.len()
+                && key(edges[j].0) == key(edges[i].0)
+                && key(edges[j].1) == key(edges[i].1)
+            {
+                j += 1;
+            }
+            if j - i == 1 {
+                once.push(edges[i]);
+            }
+            i = j;
+        }
+        let mut vertices: Vec<[f64; 2]> = once.iter().flat_map(|&(a, b)| [a, b]).collect();
+        vertices.sort_unstable_by_key(|&p| key(p));
+        vertices.dedup_by_key(|p| key(*p));
+        let (mut lo, mut hi) = ([f64::MAX; 2], [f64::MIN; 2]);
+        let mut magnitude: f64 = 0.0;
+        for t in tris {
+            for v in t {
+                for k in 0..2 {
+                    lo[k] = lo[k].min(v[k]);
+                    hi[k] = hi[k].max(v[k]);
+                    magnitude = magnitude.max(v[k].abs());
+                }
+            }
+        }
+        let origin = [0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1])];
+        let n = 16usize;
+        let side = (hi[0] - lo[0]).max(hi[1] - lo[1]) * (1.0 + 1e-9) / n as f64;
+        let mut table = vec![0u32; (n + 1) * (n + 1)];
+        if side > 0.0 && side.is_finite() {
+            let cell = |x: f64, o: f64| (((x - o) / side).floor().max(0.0) as usize).min(n - 1);
+            let mut marked = vec![false; n * n];
+            for t in tris {
+                let (a, b) = super::graph::tri_box(t);
+                for iy in cell(a[1], lo[1])..=cell(b[1], lo[1]) {
+                    for ix in cell(a[0], lo[0])..=cell(b[0], lo[0]) {
+                        marked[iy * n + ix] = true;
+                    }
+                }
+            }
+            for iy in 0..n {
+                for ix in 0..n {
+                    table[(iy + 1) * (n + 1) + ix + 1] = marked[iy * n + ix] as u32
+                        + table[iy * (n + 1) + ix + 1]
+                        + table[(iy + 1) * (n + 1) + ix]
+                        - table[iy * (n + 1) + ix];
+                }
+            }
+        }
+        let items = once
+            .iter()
+            .map(|&(a, b)| {
+                let lo = [a[0].min(b[0]), a[1].min(b[1])];
+                let hi = [a[0].max(b[0]), a[1].max(b[1])];
+                GeomWithData::new(Rectangle::from_corners(lo, hi), [a, b])
+            })
+            .collect();
+        Self {
+            edges: RTree::bulk_load(items),
+            vertices,
+            magnitude,
+            origin,
+            grid: (lo, side, n, table),
+        }
+    }
+
+    /// False only if no triangle comes within `dist` of `p`: the box `p +- dist` meets no
+    /// grid cell that a triangle's bounding box meets (a point of a triangle within `dist`
+    /// lies in the box and in a cell its triangle's box meets). Padded against rounding.
+    fn may_reach_triangles(&self, p: [f64; 2], dist: f64) -> bool {
+        let (lo, side, n, table) = &self.grid;
+        let (side, n) = (*side, *n);
+        if !(side > 0.0 && side.is_finite()) {
+            return true;
+        }
+        let d = dist * (1.0 + 1e-9) + side * 1e-9;
+        let top = lo[0] + side * n as f64;
+        let right = lo[1] + side * n as f64;
+        if p[0] + d < lo[0] || p[1] + d < lo[1] || p[0] - d > top || p[1] - d > right {
+            return false;
+        }
+        let cell = |x: f64, o: f64| {
+            let c = ((x - o) / side).floor();
+            (c.max(0.0) as usize).min(n - 1)
+        };
+        // One more cell on each side covers the rounding of the cell index.
+        let (x0, x1) = (
+            cell(p[0] - d, lo[0]).saturating_sub(1),
+            (cell(p[0] + d, lo[0]) + 1).min(n - 1),
+        );
+        let (y0, y1) = (
+            cell(p[1] - d, lo[1]).saturating_sub(1),
+            (cell(p[1] + d, lo[1]) + 1).min(n - 1),
+        );
+        let at = |x: usize, y: usize| table[y * (n + 1) + x] as i64;
+        at(x1 + 1, y1 + 1) - at(x0, y1 + 1) - at(x1 + 1, y0) + at(x0, y0) > 0
+    }
+
+    /// Whether some boundary edge comes within `dist` of `p` (or a hair farther).
+    fn near(&self, p: [f64; 2], dist: f64) -> bool {
+        let d = dist * (1.0 + 1e-9);
+        let env = AABB::from_corners([p[0] - d, p[1] - d], [p[0] + d, p[1] + d]);
+        self.edges
+            .locate_in_envelope_intersecting(&env)
+            .any(|g| point_segment_distance2(g.data, p) <= d * d)
+    }
+}
+
+/// Squared distance from `p` to the segment `s`.
+fn point_segment_distance2(s: [[f64; 2]; 2], p: [f64; 2]) -> f64 {
+    let (a, b) = (s[0], s[1]);
+    let (ux, uy) = (b[0] - a[0], b[1] - a[1]);
+    let (wx, wy) = (p[0] - a[0], p[1] - a[1]);
+    let l2 = ux * ux + uy * uy;
+    let t = if l2 > 0.0 {
+        ((wx * ux + wy * uy) / l2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let (ex, ey) = (wx - t * ux, wy - t * uy);
+    ex * ex + ey * ey
+}
+
+/// One collision disc at `psi` for [`union_area`]: centre `q` (computed `X - v`), the exact
+/// radius `r` (the disc is grown by `tol` here), its object disc and obstacle disc.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct UnionDisc {
+    pub q: [f64; 2],
+    pub r: f64,
+    pub obj: u32,
+    pub ob: u32,
+}
+
+/// Deepest halving of an arc piece near the region's boundary.
+const MAX_HALVINGS: u32 = 60;
+
+/// Arc pieces longer than this are split before the test against the triangles.
+const PIECE: f64 = PI / 8.0;
+
+/// Reused buffers of [`exposed_pass`].
+#[derive(Default)]
+pub(super) struct ExposedScratch {
+    iv: [Vec<[f64; 2]>; 3],
+    near: Vec<[f64; 2]>,
+    arcs: Vec<[f64; 2]>,
+    free: Vec<[f64; 2]>,
+    span: Vec<u32>,
+    which: Vec<u32>,
+    stack: Vec<(f64, f64, u32)>,
+}
+
+/// One pass over the exposed arcs of the collision discs at the centre `psi` of a
+/// sub-interval of half-width `h`: the swept band of [`super::sweep`] and the bounds on
+/// `area(T minus U)` of the module documentation (`None` when they cannot be certified this
+/// way). `discs` must hold every collision disc (of the volume obstacles) that may meet `T`
+/// in the sub-interval; `groups` holds per object disc `Rot(psi) Y` and its lever; `ae`
+/// bounds the error of each coordinate of the computed centres (against `X - Rot(psi) Y`).
+/// Also returns the annuli term `4 pi (r + R) tol` summed over `discs`, which the upper
+/// bound holds already.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn exposed_pass(
+    discs: &[UnionDisc],
+    arcs: &UnionArcs,
+    groups: &[Arm],
+    h: f64,
+    tol: f64,
+    ae: f64,
+    tris: &TriangleIndex,
+    boundary: &RegionBoundary,
+    scratch: &mut ExposedScratch,
+) -> (Band, Option<AreaBounds>, f64) {
+    let mut band = Band::default();
+    let annuli: f64 = discs.iter().map(|d| 4.0 * PI * d.r * tol).sum::<f64>()
+        * (1.0 + 2.0 * (discs.len() as f64 + 4.0) * EPS);
+    let bad = |x: f64| x.is_nan() || x < 0.0;
+    if discs.is_empty() || bad(tol) || bad(h) || bad(ae) {
+        return (band, None, annuli);
+    }
+    let mut rho_max: f64 = 0.0;
+    let mut mag = boundary.magnitude;
+    let mut finite = true;
+    for d in discs {
+        finite &= d.q[0].is_finite() && d.q[1].is_finite() && d.r.is_finite() && d.r > 0.0;
+        rho_max = rho_max.max(d.r + tol);
+        mag = mag.max(d.q[0].abs()).max(d.q[1].abs());
+    }
+    if !finite || !(mag + rho_max).is_finite() || !annuli.is_finite() {
+        return (band, None, annuli);
+    }
+    // The rounding of a piece's midpoint and of the distances to the triangles and edges, and
+    // the centres' own error.
+    let m = 64.0 * EPS * (mag + rho_max) + 4.0 * ae;
+    // Two discs that overlap have centres within `2 rho_max`: binned by cells that wide, the
+    // other discs a circle may meet are among those of the box of that reach about it.
+    let centres: Vec<[f64; 2]> = discs.iter().map(|d| d.q).collect();
+    let bins = PointBins::new(&centres, 2.0 * rho_max);
+    let o = boundary.origin;
+    let ExposedScratch {
+        iv,
+        near,
+        arcs: band_arcs,
+        free,
+        span,
+        which,
+        stack,
+    } = scratch;
+    free.clear();
+    span.clear();
+    which.clear();
+    span.push(0u32);
+    let mut err = 0.0;
+    let reach = 2.0 * rho_max * (1.0 + 1e-9);
+    let (c1, c3) = (0.5 * h * h, h * h * h / 3.0);
+    // Pass 1, per circle whose own arcs come near T: the arcs no disc of another object disc
+    // holds (a superset of the exact ones, into `free`) and the error of their contributions;
+    // the band of the arcs that discs of other object discs shrunk by the sweep's reach do
+    // not hold.
+    for (a, da) in discs.iter().enumerate() {
+        let (own, mut s) = arcs.arcs(da.obj as usize, da.ob as usize);
+        if own.is_empty() {
+            continue;
+        }
+        let ga = groups[da.obj as usize];
+        let rho = da.r + tol;
+        // The pieces of the own arcs within reach of T: a point swept to `q` in T lies within
+        // `|d| <= h |Y|` of it, and the others hold no exposed point within `m` of T.
+        let sweep = h * ga.lever + 2.0 * tol;
+        let within = sweep.max(m);
+        near.clear();
+        let mut bb = [[f64::MAX; 2], [f64::MIN; 2]];
+        for arc in own {
+            let pieces = ((arc[1] - arc[0]) / PIECE).ceil().max(1.0) as usize;
+            let step = (arc[1] - arc[0]) / pieces as f64;
+            for j in 0..pieces {
+                let lo = arc[0] + j as f64 * step;
+                let hi = if j + 1 == pieces { arc[1] } else { lo + step };
+                let mid = 0.5 * (lo + hi);
+                let p = [da.q[0] + rho * mid.cos(), da.q[1] + rho * mid.sin()];
+                // Every point of the piece is within its arc's half-length of `p`.
+                let e = 0.5 * rho * (hi - lo) * (1.0 + 1e-9);
+                if boundary.may_reach_triangles(p, e + within)
+                    && point_near_triangles(tris, p, e + within)
+                {
+                    for k in 0..2 {
+                        bb[0][k] = bb[0][k].min(p[k] - e);
+                        bb[1][k] = bb[1][k].max(p[k] + e);
+                    }
+                    match near.last_mut() {
+                        Some(last) if last[1] == lo => last[1] = hi,
+                        _ => near.push([lo, hi]),
+                    }
+                }
+            }
+        }
+        if near.is_empty() {
+            continue;
+        }
+        let window = [near[0][0], near[near.len() - 1][1]];
+        // Coverage by the discs of the other object discs: [0] grown as in `U` (the area),
+        // [1] and [2] shrunk by the sweep's reach (the band's lower and upper sides).
+        for v in iv.iter_mut() {
+            v.clear();
+        }
+        let mut full = [false; 3];
+        let (qlo, qhi) = (
+            [da.q[0] - reach, da.q[1] - reach],
+            [da.q[0] + reach, da.q[1] + reach],
+        );
+        for b in bins.in_box(qlo, qhi) {
+            let db = discs[b as usize];
+            if b as usize == a || db.obj == da.obj {
+                continue;
+            }
+            // A disc that misses the near pieces' box covers none of them.
+            let rb = (db.r + tol) * (1.0 + 1e-9) + 4.0 * ae;
+            if point_box_distance2(bb[0], bb[1], db.q) >= rb * rb {
+                continue;
+            }
+            // The area's union has the computed centres (exact numbers); the band's the exact
+            // `X - Rot(psi) Y`, within `ae` of them.
+            let gaps = {
+                let g = Gap::new(da.q, db.q, 0.0);
+                let e = g.with_error(ae);
+                [g, e]
+            };
+            let mut dir = None;
+            let lb = groups[db.obj as usize].lever;
+            let radii = [db.r + tol, db.r - h * ga.lever, db.r - h * (ga.lever + lb)];
+            for k in 0..3 {
+                if full[k] || (k > 0 && ga.lever == 0.0) {
+                    continue;
+                }
+                let gap = &gaps[(k > 0) as usize];
+                match gap.cover(rho, radii[k]) {
+                    Cover::Nothing => {}
+                    // Left out as the later of two equal discs (the area), or kept (the band:
+                    // less covered, more band).
+                    Cover::Same if k > 0 || b as usize > a => {}
+                    Cover::All | Cover::Same => full[k] = true,
+                    Cover::Arc { half, err } => {
+                        let dir = *dir.get_or_insert_with(|| gap.dir());
+                        // The exact interval holds the computed one shrunk by its error.
+                        push_interval(dir, half - err, window, &mut iv[k]);
+                        if k == 0 {
+                            s += 4.0 * err;
+                        }
+                    }
+                }
+            }
+        }
+        if !full[0] {
+            free_within(&mut iv[0], near, free);
+            span.push(free.len() as u32);
+            which.push(a as u32);
+            let c = (da.q[0] - o[0]).hypot(da.q[1] - o[1]) * (1.0 + 4.0 * EPS)
+                + 4.0 * EPS * mag
+                + 2.0 * ae;
+            err += 0.5 * rho * (rho + c) * s;
+        }
+        if ga.lever == 0.0 {
+            continue;
+        }
+        let beta = ga.rot[1].atan2(ga.rot[0]);
+        for (k, total) in [(1, &mut band.loss), (2, &mut band.gain)] {
+            if full[k] {
+                continue;
+            }
+            band_arcs.clear();
+            free_within(&mut iv[k], near, band_arcs);
+            let mut sum = 0.0;
+            for arc in band_arcs.iter() {
+                let (lo, hi) = (arc[0], arc[1]);
+                let sn = abs_sin_integral(hi - beta) - abs_sin_integral(lo - beta);
+                let cs = abs_sin_integral(hi - beta + FRAC_PI_2)
+                    - abs_sin_integral(lo - beta + FRAC_PI_2);
+                // The integrals move by at most the error of `beta` (a few units in the last
+                // place) times the piece's angle: the last term covers it.
+                sum += c1 * sn.abs() + c3 * cs.abs() + (c1 + c3) * 1e-12 * (hi - lo);
+            }
+            *total += rho * ga.lever * sum;
+        }
+    }
+    // Rounding of the arcs' ends and of the integrals: far below this relative margin.
+    band.loss *= 1.0 + 1e-9;
+    band.gain *= 1.0 + 1e-9;
+    let green = green_area(
+        discs, tol, ae, m, mag, tris, boundary, &bins, free, span, which, stack, err,
+    )
+    .map(|g| {
+        // From the union with the computed centres to that with the exact ones: both lie
+        // between the computed discs grown and shrunk by `2 ae`, which differ by annuli.
+        let moved = 4.0
+            * PI
+            * ae
+            * (discs.len() as f64 * ae + discs.iter().map(|d| d.r + tol).sum::<f64>())
+            * (1.0 + 2.0 * (discs.len() as f64 + 4.0) * EPS);
+        AreaBounds {
+            lower: ((g.lower - moved) * (1.0 - 2.0 * EPS)).max(0.0),
+            upper: (g.upper + annuli + moved) * (1.0 + 4.0 * EPS),
+        }
+    });
+    (band, green, annuli)
+}
+
+/// Pass 2 of [`exposed_pass`]: the pieces of the exposed arcs inside T, their contributions,
+/// and the checks that the boundary of T lies inside `U`.
+#[allow(clippy::too_many_arguments)]
+fn green_area(
+    discs: &[UnionDisc],
+    tol: f64,
+    ae: f64,
+    m: f64,
+    mag: f64,
+    tris: &TriangleIndex,
+    boundary: &RegionBoundary,
+    bins: &PointBins,
+    free: &[[f64; 2]],
+    span: &[u32],
+    which: &[u32],
+    stack: &mut Vec<(f64, f64, u32)>,
+    mut err: f64,
+) -> Option<AreaBounds> {
+    let o = boundary.origin;
+    let (mut sum, mut size, mut terms) = (0.0, 0.0, 0u64);
+    // Arcs that run close along the boundary would need many pieces: past this budget, the
+    // caller's per-triangle areas are cheaper.
+    let mut budget = 64 * free.len() + 4096;
+    for (w, &a) in which.iter().enumerate() {
+        let da = discs[a as usize];
+        let rho = da.r + tol;
+        let (cx, cy) = (da.q[0] - o[0], da.q[1] - o[1]);
+        for arc in &free[span[w] as usize..span[w + 1] as usize] {
+            stack.clear();
+            stack.push((arc[0], arc[1], 0));
+            while let Some((lo, hi, depth)) = stack.pop() {
+                if budget == 0 {
+                    return None;
+                }
+                budget -= 1;
+                let mid = 0.5 * (lo + hi);
+                let (sm, cm) = mid.sin_cos();
+                let p = [da.q[0] + rho * cm, da.q[1] + rho * sm];
+                // Every point of the piece is within half its arc's length of its midpoint.
+                let e = 0.5 * rho * (hi - lo) * (1.0 + 1e-9);
+                if boundary.near(p, e + m) {
+                    if depth >= MAX_HALVINGS || e < m {
+                        return None;
+                    }
+                    stack.push((lo, mid, depth + 1));
+                    stack.push((mid, hi, depth + 1));
+                    continue;
+                }
+                if !point_near_triangles(tris, p, 0.5 * m) {
+                    continue;
+                }
+                let (sa, ca) = lo.sin_cos();
+                let (sb, cb) = hi.sin_cos();
+                let g = 0.5 * (rho * (cx * (sb - sa) - cy * (cb - ca)) + rho * rho * (hi - lo));
+                sum += g;
+                size += g.abs();
+                terms += 1;
+                // Its rounding, and the centre's error (the contribution moves by at most
+                // `rho |dc| (b - a)` when the centre moves by `dc`).
+                err += 16.0
+                    * EPS
+                    * (2.0 * rho * (cx.abs() + cy.abs() + 2.0 * mag) + rho * rho * (hi - lo))
+                    + 2.0 * rho * ae * (hi - lo);
+            }
+        }
+    }
+    // Every boundary vertex certainly inside some disc.
+    let rho_max = discs.iter().map(|d| d.r + tol).fold(0.0, f64::max);
+    let reach = rho_max * (1.0 + 1e-9);
+    for v in &boundary.vertices {
+        let (lo, hi) = ([v[0] - reach, v[1] - reach], [v[0] + reach, v[1] + reach]);
+        let inside = bins.in_box(lo, hi).any(|b| {
+            let d = discs[b as usize];
+            let dist = (v[0] - d.q[0]).hypot(v[1] - d.q[1]);
+            (dist * (1.0 + 4.0 * EPS) + 2.0 * EPS * mag + 2.0 * ae) * (1.0 + 4.0 * EPS) < d.r + tol
+        });
+        if !inside {
+            return None;
+        }
+    }
+    let area = -sum;
+    let total = err + 2.0 * (terms as f64 + 1.0) * EPS * size;
+    let bounds = AreaBounds {
+        lower: ((area - total) * (1.0 - 4.0 * EPS)).max(0.0),
+        upper: (area + total) * (1.0 + 4.0 * EPS),
+    };
+    if bounds.lower.is_finite() && bounds.upper.is_finite() {
+        Some(bounds)
+    } else {
+        None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::slice::cells::FreeTriangle;
+    use crate::slice::partition::SliceInterval;
+    use crate::slice::volume::VolumeGeometry;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// Exact enough: `|p - c| - r` in double-double-free long hand, good to a few units in the
+    /// last place of the coordinates, far below the margins the test leaves.
+    fn signed_gap(p: [f64; 2], c: [f64; 2], r: f64) -> f64 {
+        (p[0] - c[0]).hypot(p[1] - c[1]) - r
+    }
+
+    /// The covered interval with its error bound against the circle's points: every angle
+    /// certainly inside the interval (by more than `err`) is a point inside the disc, every
+    /// angle certainly outside is outside, on general, nearly tangent, nearly identical and
+    /// far-from-origin pairs.
+    #[test]
+    fn covered_interval_and_its_error_bound_hold() {
+        let mut rng = ChaCha8Rng::seed_from_u64(16);
+        let mut arcs = 0;
+        for case in 0..3000 {
+            let off = [0.0, 1e3, 1e7][case % 3];
+            let q = [
+                off + rng.random_range(-5.0..5.0),
+                off + rng.random_range(-5.0..5.0),
+            ];
+            let rho: f64 = rng.random_range(0.2..3.0);
+            let r: f64 = match case % 4 {
+                0 => rng.random_range(0.1..4.0),
+                1 => rho,
+                _ => rho * (1.0 + rng.random_range(-1e-9..1e-9)),
+            };
+            let a = rng.random_range(0.0..TAU);
+            let d = match case % 5 {
+                0 => rng.random_range(0.0..rho + r),
+                1 => rho + r - rng.random_range(0.0..1e-9),
+                2 => (rho - r).abs() + rng.random_range(0.0..1e-9),
+                3 => rng.random_range(0.0..1e-12),
+                _ => rng.random_range(0.0..2.0 * (rho + r)),
+            };
+            let c = [q[0] + d * a.cos(), q[1] + d * a.sin()];
+            let gap = Gap::new(q, c, 0.0);
+            match gap.cover(rho, r) {
+                Cover::Nothing | Cover::Same => {
+                    // No circle point inside the disc by a visible margin.
+                    for k in 0..64 {
+                        let t = TAU * k as f64 / 64.0;
+                        let p = [q[0] + rho * t.cos(), q[1] + rho * t.sin()];
+                        assert!(signed_gap(p, c, r) > -1e-9 * (1.0 + off), "{case}");
+                    }
+                }
+                Cover::All => {
+                    for k in 0..64 {
+                        let t = TAU * k as f64 / 64.0;
+                        let p = [q[0] + rho * t.cos(), q[1] + rho * t.sin()];
+                        assert!(signed_gap(p, c, r) < 1e-9 * (1.0 + off), "{case}");
+                    }
+                }
+                Cover::Arc { half, err } => {
+                    arcs += 1;
+                    assert!(err >= 0.0 && half >= 0.0, "{case}");
+                    let dir = gap.dir();
+                    for k in 0..200 {
+                        let t = dir + (k as f64 / 100.0 - 1.0) * PI;
+                        let p = [q[0] + rho * t.cos(), q[1] + rho * t.sin()];
+                        let off_by = (t - dir).abs();
+                        // A margin for the test's own evaluation of the points.
+                        let slack = if off == 0.0 { 1e-11 } else { 1e-6 } / rho;
+                        if off_by < half - err - slack {
+                            assert!(signed_gap(p, c, r) <= 1e-13 * (1.0 + off), "{case} in");
+                        } else if off_by > half + err + slack {
+                            assert!(signed_gap(p, c, r) >= -1e-13 * (1.0 + off), "{case} out");
+                        }
+                    }
+                }
+            }
+        }
+        assert!(arcs > 1000, "{arcs}");
+    }
+
+    /// The free parts within the kept intervals, against a dense sampling of the circle.
+    #[test]
+    fn free_within_is_the_complement_inside_the_kept_intervals() {
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        for case in 0..300 {
+            let mut iv: Vec<[f64; 2]> = Vec::new();
+            for _ in 0..rng.random_range(0..8) {
+                let dir = rng.random_range(-PI..PI);
+                push_interval(dir, rng.random_range(0.0..1.5), [0.0, TAU], &mut iv);
+            }
+            let mut keep: Vec<[f64; 2]> = Vec::new();
+            let mut at = 0.0;
+            while at < TAU {
+                let lo: f64 = at + rng.random_range(0.0..1.0);
+                let hi = (lo + rng.random_range(0.0..1.5)).min(TAU);
+                if lo < hi {
+                    keep.push([lo, hi]);
+                }
+                at = hi + 0.01;
+            }
+            let covered: Vec<[f64; 2]> = iv.clone();
+            let mut out = Vec::new();
+            free_within(&mut iv, &keep, &mut out);
+            for w in out.windows(2) {
+                assert!(w[0][1] <= w[1][0], "{case}: sorted and disjoint");
+            }
+            for k in 0..5000 {
+                let t = TAU * (k as f64 + 0.5) / 5000.0;
+                let inside = |l: &[[f64; 2]]| l.iter().any(|s| s[0] < t && t < s[1]);
+                let want = inside(&keep) && !covered.iter().any(|s| s[0] <= t && t <= s[1]);
+                let got = inside(&out);
+                // Points at an interval's end may go either way.
+                let near_end = covered
+                    .iter()
+                    .chain(&keep)
+                    .any(|s| (s[0] - t).abs() < 1e-9 || (s[1] - t).abs() < 1e-9);
+                assert!(near_end || want == got, "{case} at {t}: want {want}");
+            }
+        }
+    }
+
+    /// A ring of overlapping obstacle discs and a region whose vertices are the ring's
+    /// collision centres: the exposed-arc area is certified (no fallback), agrees with the
+    /// per-triangle areas and does not change when every obstacle is given twice.
+    #[test]
+    fn exposed_arc_area_of_a_ring_agrees_with_the_triangles() {
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        for case in 0..24 {
+            let off = [0.0, 1e5][case % 2];
+            let n = rng.random_range(10..30);
+            let big = rng.random_range(6.0..12.0);
+            let r_ob = 1.3 * PI * big / n as f64;
+            let obstacles: Vec<Disc> = (0..n)
+                .map(|k| {
+                    let t = TAU * k as f64 / n as f64;
+                    Disc::new(off + big * t.cos(), off + big * t.sin(), r_ob)
+                })
+                .collect();
+            let object = match case % 3 {
+                0 => vec![Disc::new(0.0, 0.0, 0.2)],
+                1 => vec![Disc::new(-0.4, 0.0, 0.2), Disc::new(0.4, 0.0, 0.2)],
+                _ => vec![
+                    Disc::new(-0.5, 0.1, 0.15),
+                    Disc::new(0.0, 0.0, 0.2),
+                    Disc::new(0.6, -0.2, 0.15),
+                ],
+            };
+            let lo = rng.random_range(0.0..6.0);
+            let sl = SliceInterval {
+                phi: lo + 0.05,
+                lo,
+                hi: lo + 0.1,
+            };
+            // The region: a fan over the collision centres of the first object disc at the
+            // slice's middle (their discs cover the ring's edges).
+            let (s, co) = (0.5 * (sl.lo + sl.hi)).sin_cos();
+            let y = object[0];
+            let v: Vec<[f64; 2]> = obstacles
+                .iter()
+                .map(|o| [o.x - (co * y.x - s * y.y), o.y - (s * y.x + co * y.y)])
+                .collect();
+            let free: Vec<FreeTriangle> = (1..n - 1)
+                .map(|k| FreeTriangle {
+                    p: [v[0], v[k], v[k + 1]],
+                    rad: [0.0; 3],
+                    comp: 0,
+                })
+                .collect();
+            let tol = 1e-9 * (2.0 * big + 1e-5 * off);
+            let measure = |obs: Vec<Disc>| {
+                let ball = BallModel::from_discs(obs, object.clone());
+                let union = UnionArcs::new(&ball, &object, tol);
+                let geo = VolumeGeometry {
+                    ball: &ball,
+                    union: &union,
+                    object: &object,
+                    tol,
+                    refine: 0,
+                };
+                geo.areas_at_middle(&sl, free.iter())
+            };
+            let (green, tri) = measure(obstacles.clone());
+            let g = green.unwrap_or_else(|| panic!("{case}: fell back"));
+            let slack = 1e-9 * (1.0 + tri.upper);
+            assert!(
+                g.lower <= tri.upper + slack && tri.lower <= g.upper + slack,
+                "{case}: {g:?} {tri:?}"
+            );
+            assert!(
+                g.lower <= g.upper && g.upper - g.lower < 1e-6 * (1.0 + g.upper),
+                "{case}: {g:?}"
+            );
+            assert!(tri.upper > 1.0, "{case}: the ring holds free area");
+            let twice: Vec<Disc> = obstacles.iter().chain(&obstacles).copied().collect();
+            let (again, _) = measure(twice);
+            let h = again.unwrap_or_else(|| panic!("{case}: fell back with duplicates"));
+            assert!(
+                h.lower <= g.upper + slack && g.lower <= h.upper + slack,
+                "{case}: {h:?} {g:?}"
+            );
+        }
+    }
+
+    /// Where the region's boundary leaves the union (a square larger than the discs), the
+    /// exposed arcs cannot certify the area and the caller falls back.
+    #[test]
+    fn exposed_arc_area_falls_back_when_the_boundary_is_free() {
+        let object = vec![Disc::new(0.0, 0.0, 0.5)];
+        let obstacles = vec![Disc::new(0.0, 0.0, 1.0), Disc::new(3.0, 0.0, 1.0)];
+        let ball = BallModel::from_discs(obstacles, object.clone());
+        let tol = 1e-9;
+        let union = UnionArcs::new(&ball, &object, tol);
+        let geo = VolumeGeometry {
+            ball: &ball,
+            union: &union,
+            object: &object,
+            tol,
+            refine: 0,
+        };
+        let sl = SliceInterval {
+            phi: 0.05,
+            lo: 0.0,
+            hi: 0.1,
+        };
+        // Vertices at the two centres (inside) and two free corners.
+        let (a, b, c, d) = ([0.0, 0.0], [3.0, 0.0], [3.0, 4.0], [0.0, 4.0]);
+        let free = [
+            FreeTriangle {
+                p: [a, b, c],
+                rad: [0.0; 3],
+                comp: 0,
+            },
+            FreeTriangle {
+                p: [a, c, d],
+                rad: [0.0; 3],
+                comp: 0,
+            },
+        ];
+        let (green, tri) = geo.areas_at_middle(&sl, free.iter());
+        assert!(green.is_none(), "{green:?}");
+        assert!(tri.lower > 0.0);
+    }
+
+    /// On real components (the paper's scene in tight and paper mode, a maze, a closed
+    /// ring, a disc field of unequal radii... where the volume bounds apply), every slice's
+    /// exposed-arc area intersects the per-triangle one, and most slices need no fallback.
+    #[test]
+    fn exposed_arc_areas_agree_with_the_triangles_on_real_components() {
+        use crate::families::build_family;
+        use crate::method::Solution;
+        let cases: [(&str, &[(&str, &str)]); 4] = [
+            ("paper:R=4", &[("mode", "tight"), ("eps_frac", "0.3")]),
+            ("paper:R=10", &[("mode", "paper"), ("eps_frac", "0.3")]),
+            ("maze:size=4", &[]),
+            ("ring:gaps=0", &[]),
+        ];
+        for (spec, kv) in cases {
+            let scene = build_family(spec).expect("family");
+            let given = kv
+                .iter()
+                .map(|(k, v)| (k.to_string(), v.to_string()))
+                .collect();
+            let sol = crate::slice::build_slice_solution(&scene, &given, 1).expect("solves");
+            let (mut some, mut all) = (0, 0);
+            for id in 0..sol.n_components {
+                if !sol.component(id).bounded {
+                    continue;
+                }
+                for (green, tri) in sol.areas_at_middles(id) {
+                    all += 1;
+                    let Some(g) = green else { continue };
+                    some += 1;
+                    let slack = 1e-9 * (1.0 + tri.upper);
+                    assert!(g.lower <= g.upper, "{spec}: {g:?}");
+                    assert!(
+                        g.lower <= tri.upper + slack && tri.lower <= g.upper + slack,
+                        "{spec} component {id}: {g:?} against {tri:?}"
+                    );
+                    // The error terms stay small (the annuli of the `2 tol` shrink dominate).
+                    assert!(g.upper - g.lower <= 0.01 * (1.0 + g.upper), "{spec}: {g:?}");
+                }
+            }
+            eprintln!("{spec}: {some} of {all} slices certified by the arcs");
+            assert!(all > 0, "{spec}: no bounded component");
+            assert!(
+                10 * some >= 9 * all,
+                "{spec}: {some} of {all} certified by the arcs"
+            );
+        }
+    }
+}
