@@ -233,7 +233,7 @@ impl SliceMethod {
             ParamSpec {
                 key: "volume_refine",
                 default: Some(ParamValue::Int(DEFAULT_VOLUME_REFINE as i64)),
-                doc: "refinement of the certified volume bounds, 0 to 10: each slice's interval is halved this many times for the integral (per sub-interval, the area at its centre orientation minus or plus the band swept by the exposed boundary over the sub-interval) and the area of the region minus the discs is computed exactly (one disc in closed form, up to 32 by power-cell clipping) except in cells touched by more discs after 4 + this many subdivisions (the upper bound 2 fewer); each level costs about twice the last and never widens the interval",
+                doc: "refinement of the certified volume bounds, 0 to 10: each slice's interval is halved this many times for the integral (per sub-interval, the area at its centre orientation minus or plus the band swept by the exposed boundary over the sub-interval) and the area of the region minus the discs is computed from the union's exposed arcs (Green's theorem, with error bounds) where the region's boundary is certified inside the union, else per triangle (one disc in closed form, up to 32 by power-cell clipping, Bonferroni bounds in cells touched by more discs after 4 + this many subdivisions); each level costs about twice the last and never widens the interval",
             },
             ParamSpec {
                 key: "grow",
