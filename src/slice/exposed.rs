@@ -837,7 +837,7 @@ mod tests {
     use super::*;
     use crate::slice::cells::FreeTriangle;
     use crate::slice::partition::SliceInterval;
-    use crate::slice::volume::VolumeGeometry;
+    use crate::slice::volume::with_geometry;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
@@ -1005,16 +1005,9 @@ mod tests {
                 .collect();
             let tol = 1e-9 * (2.0 * big + 1e-5 * off);
             let measure = |obs: Vec<Disc>| {
-                let ball = BallModel::from_discs(obs, object.clone());
-                let union = UnionArcs::new(&ball, &object, tol);
-                let geo = VolumeGeometry {
-                    ball: &ball,
-                    union: &union,
-                    object: &object,
-                    tol,
-                    refine: 0,
-                };
-                geo.areas_at_middle(&sl, free.iter())
+                with_geometry(obs, &object, tol, |geo| {
+                    geo.areas_at_middle(&sl, free.iter())
+                })
             };
             let (green, tri) = measure(obstacles.clone());
             let g = green.unwrap_or_else(|| panic!("{case}: fell back"));
@@ -1044,16 +1037,6 @@ mod tests {
     fn exposed_arc_area_falls_back_when_the_boundary_is_free() {
         let object = vec![Disc::new(0.0, 0.0, 0.5)];
         let obstacles = vec![Disc::new(0.0, 0.0, 1.0), Disc::new(3.0, 0.0, 1.0)];
-        let ball = BallModel::from_discs(obstacles, object.clone());
-        let tol = 1e-9;
-        let union = UnionArcs::new(&ball, &object, tol);
-        let geo = VolumeGeometry {
-            ball: &ball,
-            union: &union,
-            object: &object,
-            tol,
-            refine: 0,
-        };
         let sl = SliceInterval {
             phi: 0.05,
             lo: 0.0,
@@ -1073,7 +1056,9 @@ mod tests {
                 comp: 0,
             },
         ];
-        let (green, tri) = geo.areas_at_middle(&sl, free.iter());
+        let (green, tri) = with_geometry(obstacles, &object, 1e-9, |geo| {
+            geo.areas_at_middle(&sl, free.iter())
+        });
         assert!(green.is_none(), "{green:?}");
         assert!(tri.lower > 0.0);
     }

@@ -1036,6 +1036,25 @@ fn union_discs(
     (discs, ae)
 }
 
+/// For tests: runs `f` on the volume geometry of `obstacles` and `object` (refinement 0).
+#[cfg(test)]
+pub(super) fn with_geometry<R>(
+    obstacles: Vec<Disc>,
+    object: &[Disc],
+    tol: f64,
+    f: impl FnOnce(&VolumeGeometry) -> R,
+) -> R {
+    let ball = BallModel::from_discs(obstacles, object.to_vec());
+    let union = UnionArcs::new(&ball, object, tol);
+    f(&VolumeGeometry {
+        ball: &ball,
+        union: &union,
+        object,
+        tol,
+        refine: 0,
+    })
+}
+
 /// What every node of one slice's sub-interval tree shares.
 struct SliceCtx<'s> {
     sl: &'s SliceInterval,
