@@ -65,13 +65,19 @@ fn coord(p: Point2<f64>) -> Coord<f64> {
 /// of two floats carries a relative error of at most `eps`, so the cross product is off by at
 /// most `4 eps |ab| |ac|` (with room to spare) and each length by `2 eps` relative.
 pub fn circumradius_upper(a: Point2<f64>, b: Point2<f64>, c: Point2<f64>) -> Option<f64> {
-    let (ab, ac, bc) = (
-        [b.x - a.x, b.y - a.y],
-        [c.x - a.x, c.y - a.y],
-        [c.x - b.x, c.y - b.y],
-    );
-    let len = |v: [f64; 2]| v[0].hypot(v[1]);
-    let (lab, lac, lbc) = (len(ab), len(ac), len(bc));
+    let len = |p: Point2<f64>, q: Point2<f64>| (q.x - p.x).hypot(q.y - p.y);
+    circumradius_from(a, b, c, [len(a, b), len(a, c), len(b, c)])
+}
+
+/// [`circumradius_upper`] with the computed lengths `|ab|, |ac|, |bc|` given (`hypot` of the
+/// differences, which does not depend on their order).
+fn circumradius_from(
+    a: Point2<f64>,
+    b: Point2<f64>,
+    c: Point2<f64>,
+    [lab, lac, lbc]: [f64; 3],
+) -> Option<f64> {
+    let (ab, ac) = ([b.x - a.x, b.y - a.y], [c.x - a.x, c.y - a.y]);
     let cross = (ab[0] * ac[1] - ab[1] * ac[0]).abs();
     let den = cross - 8.0 * EPS * lab * lac;
     if den <= 0.0 {
@@ -99,11 +105,23 @@ fn buried(t: &DelaunayTriangulation<V>, h: FixedVertexHandle, rho: f64) -> bool 
             return false;
         }
     }
-    // Voronoi vertices of the centres without j inside the cell.
+    // Voronoi vertices of the centres without j inside the cell. The neighbours' distances
+    // once (the caller keeps the degree small).
+    let mut len = vec![0.0; n * n];
+    for a in 0..n {
+        for b in a + 1..n {
+            len[a * n + b] = (nb[b].x - nb[a].x).hypot(nb[b].y - nb[a].y);
+        }
+    }
     for a in 0..n {
         for b in a + 1..n {
             for c in b + 1..n {
                 let (mut pa, pb, mut pc) = (nb[a], nb[b], nb[c]);
+                // Only a triple whose circumradius may exceed `rho` can refuse the burial.
+                let sides = [len[a * n + b], len[a * n + c], len[b * n + c]];
+                if circumradius_from(pa, pb, pc, sides).is_some_and(|r| r <= rho) {
+                    continue;
+                }
                 let o = orient2d(coord(pa), coord(pb), coord(pc));
                 if o == 0.0 {
                     continue;
@@ -118,7 +136,7 @@ fn buried(t: &DelaunayTriangulation<V>, h: FixedVertexHandle, rho: f64) -> bool 
                 let empty = (0..n)
                     .filter(|&d| d != a && d != b && d != c)
                     .all(|d| inside(nb[d]) <= 0.0);
-                if empty && !ok(pa, pb, pc) {
+                if empty {
                     return false;
                 }
             }

@@ -97,6 +97,9 @@ struct Gap {
     /// A bound on the absolute error of each coordinate of the difference (0 when both
     /// centres are exact).
     ae: f64,
+    /// `2 dd / d` (rounded), the error of the direction `atan2` gives (not finite at `d = 0`,
+    /// where [`Gap::cover`] does not read it).
+    dir_err: f64,
 }
 
 impl Gap {
@@ -109,17 +112,21 @@ impl Gap {
             dy,
             d2,
             d,
-            // The difference's rounding, its squares, the root.
-            dd: 4.0 * EPS * d + 2.0 * ae,
-            ae,
+            dd: 0.0,
+            ae: 0.0,
+            dir_err: 0.0,
         }
+        .with_error(ae)
     }
 
     /// The same difference with the coordinates' error `ae`.
     fn with_error(&self, ae: f64) -> Self {
+        // The difference's rounding, its squares, the root.
+        let dd = 4.0 * EPS * self.d + 2.0 * ae;
         Self {
-            dd: 4.0 * EPS * self.d + 2.0 * ae,
+            dd,
             ae,
+            dir_err: 2.0 * dd / self.d * (1.0 + 2.0 * EPS),
             ..*self
         }
     }
@@ -131,7 +138,14 @@ impl Gap {
 
     /// How the disc of radius `r` covers the circle of radius `rho`.
     fn cover(&self, rho: f64, r: f64) -> Cover {
-        let Self { d2, d, dd, ae, .. } = *self;
+        let Self {
+            d2,
+            d,
+            dd,
+            ae,
+            dir_err,
+            ..
+        } = *self;
         if r.is_nan() || r <= 0.0 {
             return Cover::Nothing;
         }
@@ -167,21 +181,27 @@ impl Gap {
         if dden.is_nan() || den.is_nan() || dden >= 0.5 * den {
             return unknown;
         }
-        let raw = num / den;
-        let dc =
-            ((dnum + raw.abs() * dden) / (den - dden) + 2.0 * EPS * raw.abs()) * (1.0 + 8.0 * EPS);
+        // One division: `raw = num (1 / den)` is off by at most `3 eps |raw|`, and with
+        // `x = dden / den <= 1/2`, `1 / (den - dden) <= (1 / den) (1 + 2 x)`.
+        let inv = 1.0 / den;
+        let raw = num * inv;
+        let x = dden * inv;
+        let dc = ((dnum + raw.abs() * dden) * inv * (1.0 + 2.0 * x) + 4.0 * EPS * raw.abs())
+            * (1.0 + 16.0 * EPS);
         let c0 = raw.clamp(-1.0, 1.0);
         let half = c0.acos();
+        // Either bound holds where it is defined (the derivative bound for `top < 1`): take the
+        // one that looks smaller, `lip <= hoelder` being `dc <= (pi^2 / 2) (1 - top^2)`.
         let top = c0.abs() + dc;
-        let lip = if top < 1.0 {
-            dc / (1.0 - top * top).sqrt()
+        let room = 1.0 - top * top;
+        let eg = if top < 1.0 && dc <= 0.5 * PI * PI * room {
+            dc / room.sqrt()
         } else {
-            f64::INFINITY
-        };
-        let eg = lip.min(PI * FRAC_1_SQRT_2 * dc.sqrt()) + 4.0 * EPS;
+            PI * FRAC_1_SQRT_2 * dc.sqrt()
+        } + 4.0 * EPS;
         // atan2 of a difference with these errors, and the ends' own rounding (`alpha -+ g`,
         // the turn added when wrapping).
-        let err = eg + 16.0 * EPS + 2.0 * dd / d + 8.0 * EPS * TAU;
+        let err = eg + 16.0 * EPS + dir_err + 8.0 * EPS * TAU;
         if err.is_nan() {
             return unknown;
         }
@@ -194,6 +214,7 @@ impl Gap {
 
 /// Pushes the angular interval(s) within `[0, 2 pi]` of `[dir - half, dir + half]` that meet
 /// the window `[w0, w1]` (others cannot cover what the caller keeps).
+#[inline]
 fn push_interval(dir: f64, half: f64, [w0, w1]: [f64; 2], out: &mut Vec<[f64; 2]>) {
     if half.is_nan() || half <= 0.0 {
         return;
@@ -571,6 +592,25 @@ pub(super) fn exposed_pass(
     // other discs a circle may meet are among those of the box of that reach about it.
     let centres: Vec<[f64; 2]> = discs.iter().map(|d| d.q).collect();
     let bins = PointBins::new(&centres, 2.0 * rho_max);
+    // Per object disc, its discs binned by cells as wide as their largest radius, and that
+    // radius's reach (rounded up as the test below rounds a disc's): a disc that can meet a
+    // circle's near pieces has its centre within that reach of their box.
+    let mut members: Vec<Vec<u32>> = vec![Vec::new(); groups.len()];
+    for (k, d) in discs.iter().enumerate() {
+        members[d.obj as usize].push(k as u32);
+    }
+    let group_bins: Vec<(PointBins, f64)> = members
+        .iter()
+        .map(|m| {
+            let c: Vec<[f64; 2]> = m.iter().map(|&k| discs[k as usize].q).collect();
+            let r = m
+                .iter()
+                .map(|&k| discs[k as usize].r + tol)
+                .fold(0.0, f64::max);
+            let rb = (r * (1.0 + 1e-9) + 4.0 * ae) * (1.0 + 1e-9);
+            (PointBins::new(&c, r), rb)
+        })
+        .collect();
     let o = boundary.origin;
     let ExposedScratch {
         iv,
@@ -586,7 +626,6 @@ pub(super) fn exposed_pass(
     which.clear();
     span.push(0u32);
     let mut err = 0.0;
-    let reach = 2.0 * rho_max * (1.0 + 1e-9);
     let (c1, c3) = (0.5 * h * h, h * h * h / 3.0);
     // Pass 1, per circle whose own arcs come near T: the arcs no disc of another object disc
     // holds (a superset of the exact ones, into `free`) and the error of their contributions;
@@ -603,32 +642,7 @@ pub(super) fn exposed_pass(
         // `|d| <= h |Y|` of it, and the others hold no exposed point within `m` of T.
         let sweep = h * ga.lever + 2.0 * tol;
         let within = sweep.max(m);
-        near.clear();
-        let mut bb = [[f64::MAX; 2], [f64::MIN; 2]];
-        for arc in own {
-            let pieces = ((arc[1] - arc[0]) / PIECE).ceil().max(1.0) as usize;
-            let step = (arc[1] - arc[0]) / pieces as f64;
-            for j in 0..pieces {
-                let lo = arc[0] + j as f64 * step;
-                let hi = if j + 1 == pieces { arc[1] } else { lo + step };
-                let mid = 0.5 * (lo + hi);
-                let p = [da.q[0] + rho * mid.cos(), da.q[1] + rho * mid.sin()];
-                // Every point of the piece is within its arc's half-length of `p`.
-                let e = 0.5 * rho * (hi - lo) * (1.0 + 1e-9);
-                if boundary.may_reach_triangles(p, e + within)
-                    && point_near_triangles(tris, p, e + within)
-                {
-                    for k in 0..2 {
-                        bb[0][k] = bb[0][k].min(p[k] - e);
-                        bb[1][k] = bb[1][k].max(p[k] + e);
-                    }
-                    match near.last_mut() {
-                        Some(last) if last[1] == lo => last[1] = hi,
-                        _ => near.push([lo, hi]),
-                    }
-                }
-            }
-        }
+        let bb = near_pieces(own, da.q, rho, within, tris, boundary, near);
         if near.is_empty() {
             continue;
         }
@@ -639,15 +653,20 @@ pub(super) fn exposed_pass(
             v.clear();
         }
         let mut full = [false; 3];
-        let (qlo, qhi) = (
-            [da.q[0] - reach, da.q[1] - reach],
-            [da.q[0] + reach, da.q[1] + reach],
-        );
-        for b in bins.in_box(qlo, qhi) {
+        let others = members
+            .iter()
+            .zip(&group_bins)
+            .enumerate()
+            .filter(|&(g, _)| g != da.obj as usize)
+            .flat_map(|(_, (m, (gb, rb)))| {
+                let (qlo, qhi) = (
+                    [bb[0][0] - rb, bb[0][1] - rb],
+                    [bb[1][0] + rb, bb[1][1] + rb],
+                );
+                gb.in_box(qlo, qhi).map(|i| m[i as usize])
+            });
+        for b in others {
             let db = discs[b as usize];
-            if b as usize == a || db.obj == da.obj {
-                continue;
-            }
             // A disc that misses the near pieces' box covers none of them.
             let rb = (db.r + tol) * (1.0 + 1e-9) + 4.0 * ae;
             if point_box_distance2(bb[0], bb[1], db.q) >= rb * rb {
@@ -737,6 +756,48 @@ pub(super) fn exposed_pass(
         }
     });
     (band, green, annuli)
+}
+
+/// The pieces (at most [`PIECE`] long, merged where adjacent) of the arcs `own` of the circle
+/// `(q, rho)` that come within `within` of the triangles, into `near`, and a box holding them.
+#[inline(never)]
+fn near_pieces(
+    own: &[[f64; 2]],
+    q: [f64; 2],
+    rho: f64,
+    within: f64,
+    tris: &TriangleIndex,
+    boundary: &RegionBoundary,
+    near: &mut Vec<[f64; 2]>,
+) -> [[f64; 2]; 2] {
+    near.clear();
+    let mut bb = [[f64::MAX; 2], [f64::MIN; 2]];
+    for arc in own {
+        let pieces = ((arc[1] - arc[0]) / PIECE).ceil().max(1.0) as usize;
+        let step = (arc[1] - arc[0]) / pieces as f64;
+        for j in 0..pieces {
+            let lo = arc[0] + j as f64 * step;
+            let hi = if j + 1 == pieces { arc[1] } else { lo + step };
+            let mid = 0.5 * (lo + hi);
+            let (sm, cm) = mid.sin_cos();
+            let p = [q[0] + rho * cm, q[1] + rho * sm];
+            // Every point of the piece is within its arc's half-length of `p`.
+            let e = 0.5 * rho * (hi - lo) * (1.0 + 1e-9);
+            if boundary.may_reach_triangles(p, e + within)
+                && point_near_triangles(tris, p, e + within)
+            {
+                for k in 0..2 {
+                    bb[0][k] = bb[0][k].min(p[k] - e);
+                    bb[1][k] = bb[1][k].max(p[k] + e);
+                }
+                match near.last_mut() {
+                    Some(last) if last[1] == lo => last[1] = hi,
+                    _ => near.push([lo, hi]),
+                }
+            }
+        }
+    }
+    bb
 }
 
 /// Pass 2 of [`exposed_pass`]: the pieces of the exposed arcs inside T, their contributions,
