@@ -236,7 +236,6 @@ impl std::fmt::Display for CageVerdict {
     }
 }
 
-/// The pair verdict from two locations.
 /// A rayon pool of `threads` workers (at least one) for a method's build or the solve's
 /// volume stage; `who` names the caller in the error.
 pub fn thread_pool(threads: usize, who: &str) -> Result<rayon::ThreadPool> {
@@ -246,6 +245,7 @@ pub fn thread_pool(threads: usize, who: &str) -> Result<rayon::ThreadPool> {
         .map_err(|e| Error::Other(format!("{who}: cannot start {threads} threads: {e}")))
 }
 
+/// The pair verdict from two locations.
 pub fn pair_verdict(a: Location, b: Location) -> PairVerdict {
     match (a, b) {
         (Location::Collision, _) | (_, Location::Collision) => PairVerdict::Collision,
