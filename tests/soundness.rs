@@ -954,6 +954,84 @@ fn blocked_edges_and_covered_triangles_lean_to_free_at_their_thresholds() {
     );
 }
 
+/// Two pockets of equal discs joined by a gate whose two discs overlap by less than the
+/// tolerance: exactly separate, one component for the build. One pocket lies in the full
+/// collision set (a hole), the other is free; whichever witness the hole test meets first,
+/// the free pocket must stay (the gate edge is tolerance-decided, so the doubtful-keep rule
+/// keeps the component). Both roles, several placements and turns (the face order decides
+/// which witness comes first).
+#[test]
+fn a_pocket_joined_to_a_hole_through_a_tolerance_gate_is_kept() {
+    use cagebench::slice::cells::removed_hole_triangles;
+    let (rad, tol) = (1.0, 1e-3);
+    // The gate: |ab| = 2 rad - tol / 2, unblocked at `tol` and blocked at the loose
+    // tolerance; exactly blocked (the discs overlap by tol / 2).
+    let g = rad - 0.25 * tol;
+    // Each pocket: a ring of radius 1.5 through a and b (its centre free by 0.5), closed by
+    // four more discs 1.39 apart (blocked with a wide margin).
+    let ring = 1.5f64;
+    let y0 = (ring * ring - g * g).sqrt();
+    let gate_half = (g / ring).asin();
+    let ring_discs = |side: f64| -> Vec<[f64; 2]> {
+        // From a's angle round the far side to b's, excluding both.
+        let (start, span) = (
+            side * (-std::f64::consts::FRAC_PI_2 - gate_half),
+            TAU - 2.0 * gate_half,
+        );
+        (1..5)
+            .map(|k| {
+                let t = start - side * span * k as f64 / 5.0;
+                [ring * t.cos(), side * y0 + ring * t.sin()]
+            })
+            .collect()
+    };
+    let mut checked = 0;
+    for turn in [0.0, 0.3, 1.1, 2.0, 2.9, 4.4] {
+        for shift in [[0.0, 0.0], [7.25, -3.5], [-1e3, 250.0]] {
+            let (s, c) = f64::sin_cos(turn);
+            let place = |p: [f64; 2]| {
+                [
+                    c * p[0] - s * p[1] + shift[0],
+                    s * p[0] + c * p[1] + shift[1],
+                ]
+            };
+            let mut centres = vec![[-g, 0.0], [g, 0.0]];
+            centres.extend(ring_discs(1.0));
+            centres.extend(ring_discs(-1.0));
+            let discs: Vec<Disc> = centres
+                .iter()
+                .map(|&p| {
+                    let q = place(p);
+                    Disc::new(q[0], q[1], rad)
+                })
+                .collect();
+            // The pocket of `side` (+1 above the gate, -1 below) in the frame of the scene.
+            let pocket = |side: f64, x: f64, y: f64| {
+                let (dx, dy) = (x - shift[0], y - shift[1]);
+                let (u, v) = (c * dx + s * dy, -s * dx + c * dy);
+                side * v > 0.0 && u.hypot(v - side * y0) < ring
+            };
+            for hole in [1.0, -1.0] {
+                let removed =
+                    removed_hole_triangles(discs.clone(), tol, |x, y| pocket(hole, x, y)).unwrap();
+                for t in &removed {
+                    let m = [
+                        (t[0][0] + t[1][0] + t[2][0]) / 3.0,
+                        (t[0][1] + t[1][1] + t[2][1]) / 3.0,
+                    ];
+                    assert!(
+                        !pocket(-hole, m[0], m[1]),
+                        "turn {turn}, shift {shift:?}, hole side {hole}: a triangle of the free \
+                         pocket was removed ({t:?})"
+                    );
+                }
+                checked += 1;
+            }
+        }
+    }
+    assert_eq!(checked, 36);
+}
+
 #[test]
 fn removed_holes_lie_in_the_full_collision_set() {
     // Boundary pruning removes holes (components inside the full collision set) and

@@ -737,6 +737,25 @@ impl Built {
     }
 }
 
+/// For tests of the hole rule: the free cells of the collision discs `discs` at tolerance
+/// `tol`, with the holes removed that `in_sigma` (whether a point lies in the slice's full
+/// collision set) decides ([`Built::void_holes`]); returns the corners of every removed
+/// triangle.
+pub fn removed_hole_triangles(
+    discs: Vec<Disc>,
+    tol: f64,
+    in_sigma: impl Fn(f64, f64) -> bool,
+) -> Result<Vec<[[f64; 2]; 3]>> {
+    let mut built = build_cells(discs, tol)?;
+    built.void_holes(tol, in_sigma);
+    Ok(built
+        .tri
+        .inner_faces()
+        .filter(|f| !built.covered[f.fix().index()] && built.comp[f.fix().index()] == VOID)
+        .map(|f| f.positions().map(|p| [p.x, p.y]))
+        .collect())
+}
+
 #[cfg(test)]
 mod tests {
     //! Mutants of `Built::void_holes` that survive the soundness suite and cannot remove a
