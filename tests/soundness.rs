@@ -1498,6 +1498,68 @@ fn a_free_point_of_the_common_part_keeps_the_join() {
     assert!(tested[0] > 5000 && tested[1] > 2000, "{tested:?}");
 }
 
+/// A skipped join is checked against sampled points of the two triangles' exact common part:
+/// random overlapping triangles with random radii (from far too small to covering), and every
+/// pair `overlap_covered` calls covered must have each sample inside one of the six discs
+/// (a wrong clipped polygon or cover test shows as a free sample).
+#[test]
+fn skipped_joins_cover_every_sampled_point_of_the_common_part() {
+    use cagebench::slice::graph::{ccw, overlap_covered};
+    use cagebench::slice::FreeTriangle;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(47);
+    let cross = |a: [f64; 2], b: [f64; 2], p: [f64; 2]| {
+        (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0])
+    };
+    let inside =
+        |t: &[[f64; 2]; 3], p: [f64; 2]| (0..3).all(|k| cross(t[k], t[(k + 1) % 3], p) >= 0.0);
+    let (mut skipped, mut samples) = (0usize, 0usize);
+    for case in 0..6000 {
+        let off = if case % 2 == 1 { 1e6 } else { 0.0 };
+        let tri = |rng: &mut rand_chacha::ChaCha8Rng| {
+            let r = rng.random_range(0.3..2.5);
+            ccw(FreeTriangle {
+                p: [0, 1, 2].map(|_| {
+                    [
+                        off + rng.random_range(0.0..3.0),
+                        off + rng.random_range(0.0..3.0),
+                    ]
+                }),
+                rad: [0, 1, 2].map(|_| r * rng.random_range(0.8..1.25)),
+                comp: 0,
+            })
+        };
+        let (t, u) = (tri(&mut rng), tri(&mut rng));
+        if !overlap_covered(&t, &u) {
+            continue;
+        }
+        skipped += 1;
+        let discs: Vec<([f64; 2], f64)> = (0..3)
+            .flat_map(|k| [(t.p[k], t.rad[k]), (u.p[k], u.rad[k])])
+            .collect();
+        for _ in 0..400 {
+            let q = [
+                off + rng.random_range(0.0..3.0),
+                off + rng.random_range(0.0..3.0),
+            ];
+            if !(inside(&t.p, q) && inside(&u.p, q)) {
+                continue;
+            }
+            samples += 1;
+            let held = discs
+                .iter()
+                .any(|(c, r)| (q[0] - c[0]).hypot(q[1] - c[1]) <= *r);
+            assert!(
+                held,
+                "case {case}: the join of {t:?} and {u:?} is skipped, but {q:?} is free"
+            );
+        }
+    }
+    assert!(
+        skipped > 500 && samples > 20000,
+        "{skipped} skipped, {samples} samples"
+    );
+}
+
 /// The join with infinity (METHOD.md 2.5): a free triangle of one slice that reaches the other
 /// slice's outer region (outside its hull, where that slice is free but for discs poking out)
 /// joins infinity unless its part outside the open hull lies in its own discs. Random
