@@ -588,8 +588,8 @@ pub(super) fn exposed_pass(
     // The rounding of a piece's midpoint and of the distances to the triangles and edges, and
     // the centres' own error.
     let m = 64.0 * EPS * (mag + rho_max) + 4.0 * ae;
-    // Two discs that overlap have centres within `2 rho_max`: binned by cells that wide, the
-    // other discs a circle may meet are among those of the box of that reach about it.
+    // All discs binned by cells `2 rho_max` wide, for the boundary vertices' inside test of
+    // [`green_area`].
     let centres: Vec<[f64; 2]> = discs.iter().map(|d| d.q).collect();
     let bins = PointBins::new(&centres, 2.0 * rho_max);
     // Per object disc, its discs binned by cells as wide as their largest radius, and that
