@@ -1507,11 +1507,9 @@ fn skipped_joins_cover_every_sampled_point_of_the_common_part() {
     use cagebench::slice::graph::{ccw, overlap_covered};
     use cagebench::slice::FreeTriangle;
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(47);
-    let cross = |a: [f64; 2], b: [f64; 2], p: [f64; 2]| {
-        (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0])
-    };
+    // In the closed counter-clockwise triangle (exact orientation).
     let inside =
-        |t: &[[f64; 2]; 3], p: [f64; 2]| (0..3).all(|k| cross(t[k], t[(k + 1) % 3], p) >= 0.0);
+        |t: &[[f64; 2]; 3], p: [f64; 2]| (0..3).all(|k| left(t[k], t[(k + 1) % 3], p) >= 0.0);
     let (mut skipped, mut samples) = (0usize, 0usize);
     for case in 0..6000 {
         let off = if case % 2 == 1 { 1e6 } else { 0.0 };
