@@ -213,20 +213,21 @@ impl Gap {
 }
 
 /// Pushes the angular interval(s) within `[0, 2 pi]` of `[dir - half, dir + half]` that meet
-/// the window `[w0, w1]` (others cannot cover what the caller keeps).
+/// the window `[w0, w1]` (others cannot cover what the caller keeps). True when one of them
+/// holds the whole window.
 #[inline]
-fn push_interval(dir: f64, half: f64, [w0, w1]: [f64; 2], out: &mut Vec<[f64; 2]>) {
+fn push_interval(dir: f64, half: f64, [w0, w1]: [f64; 2], out: &mut Vec<[f64; 2]>) -> bool {
     if half.is_nan() || half <= 0.0 {
-        return;
+        return false;
     }
     let mut push = |iv: [f64; 2]| {
         if iv[0] <= w1 && iv[1] >= w0 {
             out.push(iv);
         }
+        iv[0] <= w0 && iv[1] >= w1
     };
     if half >= PI {
-        push([0.0, TAU]);
-        return;
+        return push([0.0, TAU]);
     }
     let mut lo = dir - half;
     if lo < 0.0 {
@@ -234,10 +235,9 @@ fn push_interval(dir: f64, half: f64, [w0, w1]: [f64; 2], out: &mut Vec<[f64; 2]
     }
     let hi = lo + 2.0 * half;
     if hi > TAU {
-        push([lo, TAU]);
-        push([0.0, hi - TAU]);
+        push([lo, TAU]) | push([0.0, hi - TAU])
     } else {
-        push([lo, hi]);
+        push([lo, hi])
     }
 }
 
@@ -695,13 +695,18 @@ pub(super) fn exposed_pass(
                     Cover::All | Cover::Same => full[k] = true,
                     Cover::Arc { half, err } => {
                         let dir = *dir.get_or_insert_with(|| gap.dir());
-                        // The exact interval holds the computed one shrunk by its error.
-                        push_interval(dir, half - err, window, &mut iv[k]);
+                        // The exact interval holds the computed one shrunk by its error;
+                        // holding the whole window, it holds every near piece.
+                        full[k] |= push_interval(dir, half - err, window, &mut iv[k]);
                         if k == 0 {
                             s += 4.0 * err;
                         }
                     }
                 }
+            }
+            // Every near piece covered on every side: the other discs change nothing.
+            if full[0] && (ga.lever == 0.0 || (full[1] && full[2])) {
+                break;
             }
         }
         if !full[0] {
