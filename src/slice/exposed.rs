@@ -54,8 +54,8 @@
 //!
 //! **The band in the same pass.** The swept band of [`super::sweep`] integrates over the same
 //! circles' own arcs near `T` (within the sweep's reach), minus what the discs of the other
-//! object discs shrunk by the sweep's reach hold: the same centres' differences, two more
-//! radii. Its union is `W(theta)`, the discs `B(X_j - Rot(theta) Y_i, r_i + R_j + tol)`,
+//! object discs shrunk by both discs' reach hold (one set for both sides, see
+//! [`super::sweep`]): the same centres' differences, one more radius. Its union is `W(theta)`, the discs `B(X_j - Rot(theta) Y_i, r_i + R_j + tol)`,
 //! which translate rigidly per object disc and hold the exact collision discs; so
 //! `integral over V of area(T minus C(theta))` lies between `|V| area(T minus W(psi)) - loss`
 //! and `|V| (area(T minus W(psi)) + annuli) + gain` (the discs shrunk by `2 tol` lie in the
@@ -538,7 +538,7 @@ const PIECE: f64 = PI / 8.0;
 /// Reused buffers of [`exposed_pass`].
 #[derive(Default)]
 pub(super) struct ExposedScratch {
-    iv: [Vec<[f64; 2]>; 3],
+    iv: [Vec<[f64; 2]>; 2],
     near: Vec<[f64; 2]>,
     arcs: Vec<[f64; 2]>,
     free: Vec<[f64; 2]>,
@@ -648,11 +648,12 @@ pub(super) fn exposed_pass(
         }
         let window = [near[0][0], near[near.len() - 1][1]];
         // Coverage by the discs of the other object discs: [0] grown as in `U` (the area),
-        // [1] and [2] shrunk by the sweep's reach (the band's lower and upper sides).
+        // [1] shrunk by both discs' reach (the band: the upper side's test, and for the lower
+        // side, which needs only the circle's own reach, a smaller disc that holds less).
         for v in iv.iter_mut() {
             v.clear();
         }
-        let mut full = [false; 3];
+        let mut full = [false; 2];
         let others = members
             .iter()
             .zip(&group_bins)
@@ -681,8 +682,8 @@ pub(super) fn exposed_pass(
             };
             let mut dir = None;
             let lb = groups[db.obj as usize].lever;
-            let radii = [db.r + tol, db.r - h * ga.lever, db.r - h * (ga.lever + lb)];
-            for k in 0..3 {
+            let radii = [db.r + tol, db.r - h * (ga.lever + lb)];
+            for k in 0..2 {
                 if full[k] || (k > 0 && ga.lever == 0.0) {
                     continue;
                 }
@@ -705,7 +706,7 @@ pub(super) fn exposed_pass(
                 }
             }
             // Every near piece covered on every side: the other discs change nothing.
-            if full[0] && (ga.lever == 0.0 || (full[1] && full[2])) {
+            if full[0] && (ga.lever == 0.0 || full[1]) {
                 break;
             }
         }
@@ -718,28 +719,25 @@ pub(super) fn exposed_pass(
                 + 2.0 * ae;
             err += 0.5 * rho * (rho + c) * s;
         }
-        if ga.lever == 0.0 {
+        if ga.lever == 0.0 || full[1] {
             continue;
         }
         let beta = ga.rot[1].atan2(ga.rot[0]);
-        for (k, total) in [(1, &mut band.loss), (2, &mut band.gain)] {
-            if full[k] {
-                continue;
-            }
-            band_arcs.clear();
-            free_within(&mut iv[k], near, band_arcs);
-            let mut sum = 0.0;
-            for arc in band_arcs.iter() {
-                let (lo, hi) = (arc[0], arc[1]);
-                let sn = abs_sin_integral(hi - beta) - abs_sin_integral(lo - beta);
-                let cs = abs_sin_integral(hi - beta + FRAC_PI_2)
-                    - abs_sin_integral(lo - beta + FRAC_PI_2);
-                // The integrals move by at most the error of `beta` (a few units in the last
-                // place) times the piece's angle: the last term covers it.
-                sum += c1 * sn.abs() + c3 * cs.abs() + (c1 + c3) * 1e-12 * (hi - lo);
-            }
-            *total += rho * ga.lever * sum;
+        band_arcs.clear();
+        free_within(&mut iv[1], near, band_arcs);
+        let mut sum = 0.0;
+        for arc in band_arcs.iter() {
+            let (lo, hi) = (arc[0], arc[1]);
+            let sn = abs_sin_integral(hi - beta) - abs_sin_integral(lo - beta);
+            let cs =
+                abs_sin_integral(hi - beta + FRAC_PI_2) - abs_sin_integral(lo - beta + FRAC_PI_2);
+            // The integrals move by at most the error of `beta` (a few units in the last
+            // place) times the piece's angle: the last term covers it.
+            sum += c1 * sn.abs() + c3 * cs.abs() + (c1 + c3) * 1e-12 * (hi - lo);
         }
+        // The same arcs bound both sides.
+        band.loss += rho * ga.lever * sum;
+        band.gain += rho * ga.lever * sum;
     }
     // Rounding of the arcs' ends and of the integrals: far below this relative margin.
     band.loss *= 1.0 + 1e-9;

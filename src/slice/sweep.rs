@@ -25,7 +25,10 @@
 //! disc of object disc `i` holds it), within `|d_i| <= h |Y_i|` of the point `q` it sweeps, so
 //! within that distance of the component's triangles, and, because `q` is free at `psi` (lower
 //! side) or free at `theta` (upper side), outside every disc of another object disc `k`
-//! shrunk by `h |Y_i|` (lower) or `h (|Y_i| + |Y_k|)` (upper). Every such test is
+//! shrunk by `h |Y_i|` (lower) or `h (|Y_i| + |Y_k|)` (upper). Both sides test against the
+//! latter, smaller discs (for the lower side they hold less, which only adds band), so one
+//! set of arcs bounds both: about 1 % off the lower bound on paper:R=4, for one covered
+//! interval per pair of discs instead of two. Every such test is
 //! conservative: the union is that of the discs grown by `tol` (`W` of [`super::exposed`],
 //! which holds the exact collision discs), a covered interval counts shrunk by its error
 //! bound, a covering disc is shrunk by a further `tol`, and the arcs' integrals carry a
