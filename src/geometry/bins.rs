@@ -89,6 +89,12 @@ impl PointBins {
     /// Every point inside the closed box `[lo, hi]`, and others of the cells it meets (the
     /// caller applies its exact test).
     pub fn in_box(&self, lo: [f64; 2], hi: [f64; 2]) -> impl Iterator<Item = u32> + '_ {
+        self.rows_in_box(lo, hi).flatten().copied()
+    }
+
+    /// The points of [`PointBins::in_box`], one slice per row of cells (for callers that loop
+    /// over them directly).
+    pub fn rows_in_box(&self, lo: [f64; 2], hi: [f64; 2]) -> impl Iterator<Item = &[u32]> + '_ {
         let empty = self.nx == 0
             || !(lo[0] <= hi[0] && lo[1] <= hi[1])
             || hi[0] < self.x0
@@ -105,10 +111,10 @@ impl PointBins {
                 self.index(hi[1], self.y0, self.ny),
             )
         };
-        (iy0..=iy1).flat_map(move |iy| {
+        (iy0..=iy1).map(move |iy| {
             let row = self.nx * iy;
             let (a, b) = (self.start[row + ix0], self.start[row + ix1 + 1]);
-            self.items[a as usize..b as usize].iter().copied()
+            &self.items[a as usize..b as usize]
         })
     }
 }

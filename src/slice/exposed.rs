@@ -3,10 +3,11 @@
 //!
 //! At an orientation `psi`, let `U` be the union of the discs `B(q_ij, r_i + R_j + tol)` over
 //! the obstacle discs `j` and object discs `i`, with `q_ij` the computed `X_j - Rot(psi) Y_i`
-//! (within a few units in the last place of the exact one, far below `tol`). `T` is the component's region in the slice (the union
-//! of its free triangles). If the boundary of `T` lies inside `U`, every component ("pocket")
-//! of the plane minus `U` lies either inside `T` or outside it, and a pocket's boundary is made
-//! of arcs of the circles that no other disc holds: traversed with `U` on the left
+//! (within a few units in the last place of the exact one, far below `tol`). `T` is the
+//! component's region in the slice (the union of its free triangles). If the boundary of `T`
+//! lies inside `U`, every component ("pocket") of the plane minus `U` lies either inside `T`
+//! or outside it, and a pocket's boundary is made of arcs of the circles that no other disc
+//! holds: traversed with `U` on the left
 //! (counter-clockwise about each disc's centre), those arcs wind clockwise about the pocket.
 //! So, by Green's theorem, `area(T minus U) = - sum over exposed arcs inside T of
 //! 1/2 integral (x dy - y dx)`, and an arc from angle `a` to `b` of the circle `(c, rho)`
@@ -55,8 +56,9 @@
 //! **The band in the same pass.** The swept band of [`super::sweep`] integrates over the same
 //! circles' own arcs near `T` (within the sweep's reach), minus what the discs of the other
 //! object discs shrunk by both discs' reach hold (one set for both sides, see
-//! [`super::sweep`]): the same centres' differences, one more radius. Its union is `W(theta)`, the discs `B(X_j - Rot(theta) Y_i, r_i + R_j + tol)`,
-//! which translate rigidly per object disc and hold the exact collision discs; so
+//! [`super::sweep`]): the same centres' differences, one more radius. Its union is
+//! `W(theta)`, the discs `B(X_j - Rot(theta) Y_i, r_i + R_j + tol)`, which translate rigidly
+//! per object disc and hold the exact collision discs; so
 //! `integral over V of area(T minus C(theta))` lies between `|V| area(T minus W(psi)) - loss`
 //! and `|V| (area(T minus W(psi)) + annuli) + gain` (the discs shrunk by `2 tol` lie in the
 //! exact ones and differ from `W` by the annuli at every orientation).
@@ -654,60 +656,61 @@ pub(super) fn exposed_pass(
             v.clear();
         }
         let mut full = [false; 2];
-        let others = members
-            .iter()
-            .zip(&group_bins)
-            .enumerate()
-            .filter(|&(g, _)| g != da.obj as usize)
-            .flat_map(|(_, (m, (gb, rb)))| {
-                let (qlo, qhi) = (
-                    [bb[0][0] - rb, bb[0][1] - rb],
-                    [bb[1][0] + rb, bb[1][1] + rb],
-                );
-                gb.in_box(qlo, qhi).map(|i| m[i as usize])
-            });
-        for b in others {
-            let db = discs[b as usize];
-            // A disc that misses the near pieces' box covers none of them.
-            let rb = (db.r + tol) * (1.0 + 1e-9) + 4.0 * ae;
-            if point_box_distance2(bb[0], bb[1], db.q) >= rb * rb {
+        let groups_bins = members.iter().zip(&group_bins).enumerate();
+        'cover: for (g, (m, (gb, rb))) in groups_bins {
+            if g == da.obj as usize {
                 continue;
             }
-            // The area's union has the computed centres (exact numbers); the band's the exact
-            // `X - Rot(psi) Y`, within `ae` of them.
-            let gaps = {
-                let g = Gap::new(da.q, db.q, 0.0);
-                let e = g.with_error(ae);
-                [g, e]
-            };
-            let mut dir = None;
-            let lb = groups[db.obj as usize].lever;
-            let radii = [db.r + tol, db.r - h * (ga.lever + lb)];
-            for k in 0..2 {
-                if full[k] || (k > 0 && ga.lever == 0.0) {
-                    continue;
-                }
-                let gap = &gaps[(k > 0) as usize];
-                match gap.cover(rho, radii[k]) {
-                    Cover::Nothing => {}
-                    // Left out as the later of two equal discs (the area), or kept (the band:
-                    // less covered, more band).
-                    Cover::Same if k > 0 || b as usize > a => {}
-                    Cover::All | Cover::Same => full[k] = true,
-                    Cover::Arc { half, err } => {
-                        let dir = *dir.get_or_insert_with(|| gap.dir());
-                        // The exact interval holds the computed one shrunk by its error;
-                        // holding the whole window, it holds every near piece.
-                        full[k] |= push_interval(dir, half - err, window, &mut iv[k]);
-                        if k == 0 {
-                            s += 4.0 * err;
+            let (qlo, qhi) = (
+                [bb[0][0] - rb, bb[0][1] - rb],
+                [bb[1][0] + rb, bb[1][1] + rb],
+            );
+            for row in gb.rows_in_box(qlo, qhi) {
+                for &i in row {
+                    let b = m[i as usize];
+                    let db = discs[b as usize];
+                    // A disc that misses the near pieces' box covers none of them.
+                    let rb = (db.r + tol) * (1.0 + 1e-9) + 4.0 * ae;
+                    if point_box_distance2(bb[0], bb[1], db.q) >= rb * rb {
+                        continue;
+                    }
+                    // The area's union has the computed centres (exact numbers); the band's
+                    // the exact `X - Rot(psi) Y`, within `ae` of them.
+                    let gaps = {
+                        let g = Gap::new(da.q, db.q, 0.0);
+                        let e = g.with_error(ae);
+                        [g, e]
+                    };
+                    let mut dir = None;
+                    let lb = groups[db.obj as usize].lever;
+                    let radii = [db.r + tol, db.r - h * (ga.lever + lb)];
+                    for k in 0..2 {
+                        if full[k] || (k > 0 && ga.lever == 0.0) {
+                            continue;
+                        }
+                        let gap = &gaps[(k > 0) as usize];
+                        match gap.cover(rho, radii[k]) {
+                            Cover::Nothing => {}
+                            // Left out as the later of two equal discs (the area), or kept
+                            // (the band: less covered, more band).
+                            Cover::Same if k > 0 || b as usize > a => {}
+                            Cover::All | Cover::Same => full[k] = true,
+                            Cover::Arc { half, err } => {
+                                let dir = *dir.get_or_insert_with(|| gap.dir());
+                                // The exact interval holds the computed one shrunk by its
+                                // error; holding the whole window, it holds every near piece.
+                                full[k] |= push_interval(dir, half - err, window, &mut iv[k]);
+                                if k == 0 {
+                                    s += 4.0 * err;
+                                }
+                            }
                         }
                     }
+                    // Every near piece covered on every side: the other discs change nothing.
+                    if full[0] && (ga.lever == 0.0 || full[1]) {
+                        break 'cover;
+                    }
                 }
-            }
-            // Every near piece covered on every side: the other discs change nothing.
-            if full[0] && (ga.lever == 0.0 || full[1]) {
-                break;
             }
         }
         if !full[0] {
