@@ -623,6 +623,8 @@ pub(super) fn exposed_pass(
         which,
         stack,
     } = scratch;
+    // The last triangle a near piece was found near (consecutive circles are neighbours).
+    let mut last_tri = None;
     free.clear();
     span.clear();
     which.clear();
@@ -644,7 +646,7 @@ pub(super) fn exposed_pass(
         // `|d| <= h |Y|` of it, and the others hold no exposed point within `m` of T.
         let sweep = h * ga.lever + 2.0 * tol;
         let within = sweep.max(m);
-        let bb = near_pieces(own, da.q, rho, within, tris, boundary, near);
+        let bb = near_pieces(own, da.q, rho, within, tris, boundary, near, &mut last_tri);
         if near.is_empty() {
             continue;
         }
@@ -765,7 +767,9 @@ pub(super) fn exposed_pass(
 }
 
 /// The pieces (at most [`PIECE`] long, merged where adjacent) of the arcs `own` of the circle
-/// `(q, rho)` that come within `within` of the triangles, into `near`, and a box holding them.
+/// `(q, rho)` that come within `within` of the triangles, into `near`, and a box holding them
+/// (`last`: see [`point_near_triangles`]).
+#[allow(clippy::too_many_arguments)]
 #[inline(never)]
 fn near_pieces(
     own: &[[f64; 2]],
@@ -775,6 +779,7 @@ fn near_pieces(
     tris: &TriangleIndex,
     boundary: &RegionBoundary,
     near: &mut Vec<[f64; 2]>,
+    last: &mut Option<[[f64; 2]; 3]>,
 ) -> [[f64; 2]; 2] {
     near.clear();
     let mut bb = [[f64::MAX; 2], [f64::MIN; 2]];
@@ -790,7 +795,7 @@ fn near_pieces(
             // Every point of the piece is within its arc's half-length of `p`.
             let e = 0.5 * rho * (hi - lo) * (1.0 + 1e-9);
             if boundary.may_reach_triangles(p, e + within)
-                && point_near_triangles(tris, p, e + within)
+                && point_near_triangles(tris, p, e + within, last)
             {
                 for k in 0..2 {
                     bb[0][k] = bb[0][k].min(p[k] - e);
@@ -829,6 +834,7 @@ fn green_area(
     // Arcs that run close along the boundary would need many pieces: past this budget, the
     // caller's per-triangle areas are cheaper.
     let mut budget = 64 * free.len() + 4096;
+    let mut last = None;
     for (w, &a) in which.iter().enumerate() {
         let da = discs[a as usize];
         let rho = da.r + tol;
@@ -854,7 +860,7 @@ fn green_area(
                     stack.push((mid, hi, depth + 1));
                     continue;
                 }
-                if !point_near_triangles(tris, p, 0.5 * m) {
+                if !point_near_triangles(tris, p, 0.5 * m, &mut last) {
                     continue;
                 }
                 let (sa, ca) = lo.sin_cos();

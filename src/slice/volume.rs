@@ -1091,14 +1091,33 @@ impl TriangleIndex {
     }
 }
 
-/// Whether some triangle of `index` comes within `dist` of `p` (or a hair farther).
-pub(super) fn point_near_triangles(index: &TriangleIndex, p: [f64; 2], dist: f64) -> bool {
+/// Whether some triangle of `index` comes within `dist` of `p` (or a hair farther), testing
+/// first the triangle `last` (one of the index's) and recording there the triangle found:
+/// queries along a curve mostly find the same one.
+pub(super) fn point_near_triangles(
+    index: &TriangleIndex,
+    p: [f64; 2],
+    dist: f64,
+    last: &mut Option<[[f64; 2]; 3]>,
+) -> bool {
     let d = dist * (1.0 + 1e-9);
+    if let Some(t) = last {
+        if point_triangle_distance2(t, p) <= d * d {
+            return true;
+        }
+    }
     let env = AABB::from_corners([p[0] - d, p[1] - d], [p[0] + d, p[1] + d]);
-    index
+    match index
         .tree
         .locate_in_envelope_intersecting(&env)
-        .any(|g| point_triangle_distance2(&g.data, p) <= d * d)
+        .find(|g| point_triangle_distance2(&g.data, p) <= d * d)
+    {
+        Some(g) => {
+            *last = Some(g.data);
+            true
+        }
+        None => false,
+    }
 }
 
 #[cfg(test)]
