@@ -650,6 +650,8 @@ pub(super) fn exposed_pass(
         if near.is_empty() {
             continue;
         }
+        // The own arcs come sorted within `[0, 2 pi]` (from `free_within`), so do the near
+        // pieces, and the window holds them all.
         let window = [near[0][0], near[near.len() - 1][1]];
         // Coverage by the discs of the other object discs: [0] grown as in `U` (the area),
         // [1] shrunk by both discs' reach (the band: the upper side's test, and for the lower
