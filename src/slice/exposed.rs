@@ -237,6 +237,7 @@ fn push_interval(dir: f64, half: f64, [w0, w1]: [f64; 2], out: &mut Vec<[f64; 2]
     }
     let hi = lo + 2.0 * half;
     if hi > TAU {
+        // `|`, not `||`: both pieces are pushed.
         push([lo, TAU]) | push([0.0, hi - TAU])
     } else {
         push([lo, hi])
@@ -988,6 +989,41 @@ mod tests {
             }
         }
         assert!(arcs > 1000, "{arcs}");
+    }
+
+    /// `push_interval` says it holds the window exactly when one of the pieces it pushes
+    /// holds it (the cover's early stop relies on it), across the wrap at `2 pi`.
+    #[test]
+    fn push_interval_holds_the_window_only_when_one_piece_does() {
+        let holds = |dir: f64, half: f64, w: [f64; 2]| {
+            let mut out = Vec::new();
+            let h = push_interval(dir, half, w, &mut out);
+            // The answer against the pushed pieces themselves.
+            assert_eq!(
+                h,
+                out.iter().any(|iv| iv[0] <= w[0] && iv[1] >= w[1]),
+                "{dir} {half} {w:?}"
+            );
+            (h, out.len())
+        };
+        // [0.5, 1.5]: held inside, not when either end sticks out.
+        assert_eq!(holds(1.0, 0.5, [0.6, 1.4]), (true, 1));
+        assert_eq!(holds(1.0, 0.5, [0.4, 1.4]), (false, 1));
+        assert_eq!(holds(1.0, 0.5, [0.6, 1.6]), (false, 1));
+        assert_eq!(holds(1.0, 0.5, [0.5, 1.5]), (true, 1));
+        // Across the wrap: [2 pi - 0.2, 2 pi] and [0, 0.4], each pushed only where it meets
+        // the window.
+        assert_eq!(holds(0.1, 0.3, [0.05, 0.3]), (true, 1));
+        assert_eq!(holds(0.1, 0.3, [6.1, 6.2]), (true, 1));
+        assert_eq!(holds(0.1, 0.3, [0.05, 0.5]), (false, 1));
+        assert_eq!(holds(0.1, 0.3, [1.0, 2.0]), (false, 0));
+        // Two pieces that meet the window, neither holding it.
+        assert_eq!(holds(0.1, 0.3, [0.3, 6.1]), (false, 2));
+        assert_eq!(holds(0.1, 0.3, [0.05, 6.2]), (false, 2));
+        // A whole turn holds every window; nothing or NaN holds none and pushes nothing.
+        assert_eq!(holds(2.0, PI, [0.0, TAU]), (true, 1));
+        assert_eq!(holds(2.0, 0.0, [1.9, 2.1]), (false, 0));
+        assert_eq!(holds(2.0, f64::NAN, [1.9, 2.1]), (false, 0));
     }
 
     /// The free parts within the kept intervals, against a dense sampling of the circle.
