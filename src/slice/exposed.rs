@@ -991,6 +991,77 @@ mod tests {
         assert!(arcs > 1000, "{arcs}");
     }
 
+    /// With an error `ae` on each coordinate of the centres' difference (the band's exact
+    /// centres), the covered interval shrunk by its error bound lies inside the cover of the
+    /// disc at every difference within `ae`, and the interval grown by it holds that cover:
+    /// `ae` large enough (1e-4 to 1e-2 of the radii) that the test's own rounding is far
+    /// below it, and the difference's corners and random points of its box tried.
+    #[test]
+    fn covered_interval_holds_with_an_error_on_the_difference() {
+        let mut rng = ChaCha8Rng::seed_from_u64(61);
+        let (mut arcs, mut tight) = (0, 0);
+        for case in 0..2000 {
+            let q = [rng.random_range(-5.0..5.0), rng.random_range(-5.0..5.0)];
+            let rho: f64 = rng.random_range(0.5..3.0);
+            let r: f64 = rng.random_range(0.3..3.0);
+            let ae = rho * [1e-4, 1e-3, 1e-2][case % 3];
+            let a = rng.random_range(0.0..TAU);
+            let d = rng.random_range((rho - r).abs() + 4.0 * ae..rho + r - 4.0 * ae);
+            let c = [q[0] + d * a.cos(), q[1] + d * a.sin()];
+            let Cover::Arc { half, err } = Gap::new(q, c, ae).cover(rho, r) else {
+                continue;
+            };
+            arcs += 1;
+            let dir = Gap::new(q, c, ae).dir();
+            for j in 0..12 {
+                let e = match j {
+                    0..4 => [[-ae, -ae], [-ae, ae], [ae, -ae], [ae, ae]][j],
+                    _ => [rng.random_range(-ae..ae), rng.random_range(-ae..ae)],
+                };
+                let ce = [c[0] + e[0], c[1] + e[1]];
+                for k in 0..400 {
+                    let t = dir + (k as f64 / 200.0 - 1.0) * PI;
+                    let p = [q[0] + rho * t.cos(), q[1] + rho * t.sin()];
+                    let off_by = (t - dir).abs();
+                    let g = signed_gap(p, ce, r);
+                    if off_by < half - err - 1e-9 {
+                        assert!(g <= 1e-12, "{case} {j}: in, gap {g}");
+                    } else if off_by > half + err + 1e-9 {
+                        assert!(g >= -1e-12, "{case} {j}: out, gap {g}");
+                    }
+                    // Points the difference's error decides: the bound is not idle.
+                    if (off_by - half).abs() < err && (off_by - half).abs() > 0.5 * err {
+                        tight += 1;
+                    }
+                }
+            }
+        }
+        assert!(arcs > 1000 && tight > 1000, "{arcs} {tight}");
+        // Equal computed centres: the exact ones may differ by the error, so neither "all" nor
+        // "nothing" unless it holds for every difference within it.
+        for case in 0..200 {
+            let q = [rng.random_range(-5.0..5.0), rng.random_range(-5.0..5.0)];
+            let rho: f64 = rng.random_range(0.5..3.0);
+            let ae = rho * 1e-3;
+            let r = rho + ae * rng.random_range(-4.0..4.0);
+            let cover = Gap::new(q, q, ae).cover(rho, r);
+            for e in [[-ae, -ae], [-ae, ae], [ae, -ae], [ae, ae]] {
+                let ce = [q[0] + e[0], q[1] + e[1]];
+                let gaps: Vec<f64> = (0..64)
+                    .map(|k| {
+                        let t = TAU * k as f64 / 64.0;
+                        signed_gap([q[0] + rho * t.cos(), q[1] + rho * t.sin()], ce, r)
+                    })
+                    .collect();
+                match cover {
+                    Cover::All => assert!(gaps.iter().all(|&g| g <= 0.0), "{case} all"),
+                    Cover::Nothing => assert!(gaps.iter().all(|&g| g >= 0.0), "{case} none"),
+                    _ => {}
+                }
+            }
+        }
+    }
+
     /// `push_interval` says it holds the window exactly when one of the pieces it pushes
     /// holds it (the cover's early stop relies on it), across the wrap at `2 pi`.
     #[test]
