@@ -19,7 +19,7 @@
 //!
 //! **Which arcs are exposed.** The discs of one object disc translate together, so the arcs of
 //! each circle that no other disc of the same object disc holds are computed once per
-//! solution ([`UnionArcs`], in the obstacles' frame, with the rounding of the centres at any
+//! solution, on first use ([`UnionArcs`], in the obstacles' frame, with the rounding of the centres at any
 //! orientation as an error of their differences); at `psi` only the discs of the other object
 //! discs are tested. Every covered interval `[alpha - g, alpha + g]` comes with a bound `e` on
 //! the error of its ends ([`Gap::cover`]): `alpha` from `atan2` of the centres' difference,
@@ -70,6 +70,7 @@ use crate::geometry::{point_box_distance2, Disc, PointBins, P2};
 use rstar::primitives::{GeomWithData, Rectangle};
 use rstar::{RTree, AABB};
 use std::f64::consts::{FRAC_1_SQRT_2, FRAC_PI_2, PI, TAU};
+use std::sync::OnceLock;
 
 const EPS: f64 = f64::EPSILON;
 
@@ -276,18 +277,22 @@ fn free_within(iv: &mut [[f64; 2]], keep: &[[f64; 2]], out: &mut Vec<[f64; 2]>) 
     }
 }
 
-/// Per obstacle: offsets into the arcs, the error `s`; the arcs.
-type ArcSet = (Vec<u32>, Vec<f64>, Vec<[f64; 2]>);
-
 /// Per object disc `i` and obstacle disc `j`, the arcs of the circle of
 /// `B(X_j, r_i + R_j + tol)` that no other `B(X_k, r_i + R_k + tol)` holds (computed, with the
 /// bound `s` on the total angle they may be off by), in the obstacles' frame: the union of one
 /// object disc's collision discs only translates with the orientation. Object discs of equal
-/// radius share them.
+/// radius share them. Each obstacle's arcs are computed on first use (most obstacles never come
+/// near a bounded component: 287 of 698 on paper:R=4, 5,773 of 57,341 on maze:size=24), by the
+/// same function whichever thread asks first, so the numbers do not depend on the order.
 pub struct UnionArcs {
     of_object: Vec<usize>,
-    /// Per distinct object radius: per obstacle, offsets into `arcs` and the error `s`.
-    sets: Vec<ArcSet>,
+    /// The distinct object radii.
+    radii: Vec<f64>,
+    tol: f64,
+    /// The bound on the error of the centres' differences at any orientation.
+    ae: f64,
+    /// Per distinct object radius, per obstacle: its arcs and their error `s`, once computed.
+    sets: Vec<Vec<OnceLock<(Vec<[f64; 2]>, f64)>>>,
 }
 
 impl UnionArcs {
@@ -304,7 +309,6 @@ impl UnionArcs {
             }
         }
         let obstacles = ball.obstacles();
-        let r_max = ball.max_obstacle_radius();
         // At `psi` the centres are the rounded `X_j - v`: their differences are off from
         // `X_j - X_k` by a few units in the last place of the coordinates.
         let x_max = obstacles
@@ -313,57 +317,66 @@ impl UnionArcs {
             .fold(0.0, f64::max);
         let y_max = object.iter().map(|d| d.x.hypot(d.y)).fold(0.0, f64::max);
         let ae = 4.0 * EPS * (x_max + y_max) * (1.0 + 1e-9);
-        let mut iv = Vec::new();
         let sets = radii
             .iter()
-            .map(|&r| {
-                let mut start = Vec::with_capacity(obstacles.len() + 1);
-                let mut errs = Vec::with_capacity(obstacles.len());
-                let mut arcs = Vec::new();
-                start.push(0);
-                for (ko, o) in obstacles.iter().enumerate() {
-                    let (q, rho) = ([o.x, o.y], r + o.r + tol);
-                    iv.clear();
-                    let (mut all, mut s) = (false, 0.0);
-                    let near = ball
-                        .obstacle_indices_near(&P2::new(o.x, o.y), rho + r + r_max + tol)
-                        .map(|k| (k, &obstacles[k]));
-                    for (kb, b) in near {
-                        if kb == ko {
-                            continue;
-                        }
-                        let gap = Gap::new(q, [b.x, b.y], ae);
-                        match gap.cover(rho, r + b.r + tol) {
-                            Cover::Nothing => {}
-                            Cover::Same if kb > ko => {}
-                            Cover::All | Cover::Same => {
-                                all = true;
-                                break;
-                            }
-                            Cover::Arc { half, err } => {
-                                push_interval(gap.dir(), half - err, [0.0, TAU], &mut iv);
-                                s += 4.0 * err;
-                            }
-                        }
-                    }
-                    if all {
-                        s = 0.0;
-                    } else {
-                        free_within(&mut iv, &[[0.0, TAU]], &mut arcs);
-                    }
-                    errs.push(s);
-                    start.push(arcs.len() as u32);
-                }
-                (start, errs, arcs)
-            })
+            .map(|_| (0..obstacles.len()).map(|_| OnceLock::new()).collect())
             .collect();
-        Self { of_object, sets }
+        Self {
+            of_object,
+            radii,
+            tol,
+            ae,
+            sets,
+        }
     }
 
-    /// The arcs of object disc `obj`'s collision disc with obstacle `ob`, and their error.
-    fn arcs(&self, obj: usize, ob: usize) -> (&[[f64; 2]], f64) {
-        let (start, errs, arcs) = &self.sets[self.of_object[obj]];
-        (&arcs[start[ob] as usize..start[ob + 1] as usize], errs[ob])
+    /// The arcs of object radius `radii[set]`'s collision disc with obstacle `ko` of `ball`
+    /// (the ball model `new` was given), and their error.
+    fn compute(&self, ball: &BallModel, set: usize, ko: usize) -> (Vec<[f64; 2]>, f64) {
+        let (r, tol, ae) = (self.radii[set], self.tol, self.ae);
+        let obstacles = ball.obstacles();
+        let r_max = ball.max_obstacle_radius();
+        let o = &obstacles[ko];
+        let (q, rho) = ([o.x, o.y], r + o.r + tol);
+        let mut iv = Vec::new();
+        let mut arcs = Vec::new();
+        let (mut all, mut s) = (false, 0.0);
+        let near = ball
+            .obstacle_indices_near(&P2::new(o.x, o.y), rho + r + r_max + tol)
+            .map(|k| (k, &obstacles[k]));
+        for (kb, b) in near {
+            if kb == ko {
+                continue;
+            }
+            let gap = Gap::new(q, [b.x, b.y], ae);
+            match gap.cover(rho, r + b.r + tol) {
+                Cover::Nothing => {}
+                Cover::Same if kb > ko => {}
+                Cover::All | Cover::Same => {
+                    all = true;
+                    break;
+                }
+                Cover::Arc { half, err } => {
+                    push_interval(gap.dir(), half - err, [0.0, TAU], &mut iv);
+                    s += 4.0 * err;
+                }
+            }
+        }
+        if all {
+            s = 0.0;
+        } else {
+            free_within(&mut iv, &[[0.0, TAU]], &mut arcs);
+        }
+        (arcs, s)
+    }
+
+    /// The arcs of object disc `obj`'s collision disc with obstacle `ob`, and their error
+    /// (`ball` the ball model `new` was given).
+    fn arcs(&self, ball: &BallModel, obj: usize, ob: usize) -> (&[[f64; 2]], f64) {
+        let set = self.of_object[obj];
+        debug_assert_eq!(ball.obstacles().len(), self.sets[set].len());
+        let (arcs, s) = self.sets[set][ob].get_or_init(|| self.compute(ball, set, ob));
+        (arcs, *s)
     }
 }
 
@@ -554,13 +567,15 @@ pub(super) struct ExposedScratch {
 /// sub-interval of half-width `h`: the swept band of [`super::sweep`] and the bounds on
 /// `area(T minus U)` of the module documentation (`None` when they cannot be certified this
 /// way). `discs` must hold every collision disc (of the volume obstacles) that may meet `T`
-/// in the sub-interval; `groups` holds per object disc `Rot(psi) Y` and its lever; `ae`
+/// in the sub-interval; `arcs` is built on `ball`, the volume obstacles' ball model;
+/// `groups` holds per object disc `Rot(psi) Y` and its lever; `ae`
 /// bounds the error of each coordinate of the computed centres (against `X - Rot(psi) Y`).
 /// Also returns the annuli term `4 pi (r + R) tol` summed over `discs`, which the upper
 /// bound holds already.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn exposed_pass(
     discs: &[UnionDisc],
+    ball: &BallModel,
     arcs: &UnionArcs,
     groups: &[Arm],
     h: f64,
@@ -637,7 +652,7 @@ pub(super) fn exposed_pass(
     // the band of the arcs that discs of other object discs shrunk by the sweep's reach do
     // not hold.
     for (a, da) in discs.iter().enumerate() {
-        let (own, mut s) = arcs.arcs(da.obj as usize, da.ob as usize);
+        let (own, mut s) = arcs.arcs(ball, da.obj as usize, da.ob as usize);
         if own.is_empty() {
             continue;
         }

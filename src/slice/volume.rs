@@ -867,6 +867,7 @@ impl VolumeGeometry<'_> {
         let (discs, ae) = union_discs(ctx.all, &centre);
         let (_, green, annuli) = exposed_pass(
             &discs,
+            self.ball,
             self.union,
             &self.arms_at((s, co)),
             0.5 * sl.width(),
@@ -982,6 +983,7 @@ impl VolumeGeometry<'_> {
         let groups = self.arms_at((s, co));
         let (b, green, annuli) = exposed_pass(
             &discs,
+            self.ball,
             self.union,
             &groups,
             h,
