@@ -556,6 +556,8 @@ const PIECE: f64 = PI / 8.0;
 pub(super) struct ExposedScratch {
     iv: [Vec<[f64; 2]>; 2],
     near: Vec<[f64; 2]>,
+    /// The near pieces' midpoints and the radii about them that hold the pieces.
+    pieces: Vec<([f64; 2], f64)>,
     arcs: Vec<[f64; 2]>,
     free: Vec<[f64; 2]>,
     span: Vec<u32>,
@@ -606,6 +608,7 @@ pub(super) fn exposed_pass(
     // The rounding of a piece's midpoint and of the distances to the triangles and edges, and
     // the centres' own error.
     let m = 64.0 * EPS * (mag + rho_max) + 4.0 * ae;
+    let margin = m;
     // All discs binned by cells `2 rho_max` wide, for the boundary vertices' inside test of
     // [`green_area`].
     let centres: Vec<[f64; 2]> = discs.iter().map(|d| d.q).collect();
@@ -633,6 +636,7 @@ pub(super) fn exposed_pass(
     let ExposedScratch {
         iv,
         near,
+        pieces,
         arcs: band_arcs,
         free,
         span,
@@ -662,7 +666,17 @@ pub(super) fn exposed_pass(
         // `|d| <= h |Y|` of it, and the others hold no exposed point within `m` of T.
         let sweep = h * ga.lever + 2.0 * tol;
         let within = sweep.max(m);
-        let bb = near_pieces(own, da.q, rho, within, tris, boundary, near, &mut last_tri);
+        let bb = near_pieces(
+            own,
+            da.q,
+            rho,
+            within,
+            tris,
+            boundary,
+            near,
+            pieces,
+            &mut last_tri,
+        );
         if near.is_empty() {
             continue;
         }
@@ -692,6 +706,16 @@ pub(super) fn exposed_pass(
                     // A disc that misses the near pieces' box covers none of them.
                     let rb = (db.r + tol) * (1.0 + 1e-9) + 4.0 * ae;
                     if point_box_distance2(bb[0], bb[1], db.q) >= rb * rb {
+                        continue;
+                    }
+                    // Nor does one that misses every near piece's disc (with the rounding of
+                    // the midpoints and distances, `m`): its interval, if any, meets the
+                    // window only between near pieces, where nothing is kept.
+                    let misses = |&(p, e): &([f64; 2], f64)| {
+                        let reach = rb + e + margin;
+                        (db.q[0] - p[0]).powi(2) + (db.q[1] - p[1]).powi(2) >= reach * reach
+                    };
+                    if pieces.iter().all(misses) {
                         continue;
                     }
                     // The area's union has the computed centres (exact numbers); the band's
@@ -785,7 +809,8 @@ pub(super) fn exposed_pass(
 }
 
 /// The pieces (at most [`PIECE`] long, merged where adjacent) of the arcs `own` of the circle
-/// `(q, rho)` that come within `within` of the triangles, into `near`, and a box holding them
+/// `(q, rho)` that come within `within` of the triangles, into `near` (each unmerged piece's
+/// midpoint and the radius about it that holds the piece into `pieces`), and a box holding them
 /// (`last`: see [`point_near_triangles`]).
 #[allow(clippy::too_many_arguments)]
 #[inline(never)]
@@ -797,16 +822,18 @@ fn near_pieces(
     tris: &TriangleIndex,
     boundary: &RegionBoundary,
     near: &mut Vec<[f64; 2]>,
+    pieces: &mut Vec<([f64; 2], f64)>,
     last: &mut Option<[[f64; 2]; 3]>,
 ) -> [[f64; 2]; 2] {
     near.clear();
+    pieces.clear();
     let mut bb = [[f64::MAX; 2], [f64::MIN; 2]];
     for arc in own {
-        let pieces = ((arc[1] - arc[0]) / PIECE).ceil().max(1.0) as usize;
-        let step = (arc[1] - arc[0]) / pieces as f64;
-        for j in 0..pieces {
+        let count = ((arc[1] - arc[0]) / PIECE).ceil().max(1.0) as usize;
+        let step = (arc[1] - arc[0]) / count as f64;
+        for j in 0..count {
             let lo = arc[0] + j as f64 * step;
-            let hi = if j + 1 == pieces { arc[1] } else { lo + step };
+            let hi = if j + 1 == count { arc[1] } else { lo + step };
             let mid = 0.5 * (lo + hi);
             let (sm, cm) = mid.sin_cos();
             let p = [q[0] + rho * cm, q[1] + rho * sm];
@@ -819,6 +846,7 @@ fn near_pieces(
                     bb[0][k] = bb[0][k].min(p[k] - e);
                     bb[1][k] = bb[1][k].max(p[k] + e);
                 }
+                pieces.push((p, e));
                 match near.last_mut() {
                     Some(last) if last[1] == lo => last[1] = hi,
                     _ => near.push([lo, hi]),
