@@ -1269,6 +1269,52 @@ fn cells_labels_hold_at_sampled_configurations() {
     assert_cells_labels(&bent, 0.1, 9, None);
 }
 
+/// The cells baseline's bounded ball query returns every pair whose signed distance is within
+/// its cutoff, also one a hair inside it: the query's search radius `cutoff + r_i + R_max`
+/// carries a relative margin for the rounding of the centres' distances, and a pair it missed
+/// would let a cell whose configurations come within the motion bound of an obstacle be
+/// labelled FREE. Pairs at `1e-10` (relative to the search radius) inside the cutoff, at the
+/// origin, far from it and rotated; the pair's obstacle has the largest radius (the search
+/// radius is tight only for it), a second, smaller one lies beyond the cutoff.
+#[test]
+fn the_cells_ball_query_finds_pairs_a_hair_inside_its_cutoff() {
+    use cagebench::baselines::cells::{Bounded, BoundedBallQuery};
+    for (k, &(offset, cutoff, theta)) in [(0.0, 0.5, 0.0), (1e3, 2.0, 0.7), (1e6, 30.0, 2.9)]
+        .iter()
+        .enumerate()
+    {
+        let (r, big, small) = (0.4, 0.9, 0.3);
+        let object = Disc::new(0.6, -0.2, r);
+        let pose = Pose::new(offset, offset, theta);
+        let c = pose.apply(&object.center());
+        let reach = cutoff + r + big;
+        let dist = reach * (1.0 - 1e-10);
+        // The pair under test along a direction from the object disc's centre; the other
+        // obstacle on the opposite side, farther than the cutoff.
+        let dir = [0.6f64, 0.8f64];
+        let far = reach + 1.0;
+        let obstacles = vec![
+            Disc::new(c.x + dist * dir[0], c.y + dist * dir[1], big),
+            Disc::new(c.x - far * dir[0], c.y - far * dir[1], small),
+        ];
+        let ball = BallModel::from_discs(obstacles.clone(), vec![object]);
+        let want = ball.signed_distance(&pose);
+        assert!(
+            want < cutoff && want > cutoff - 1e-8 * reach,
+            "case {k}: the pair is not a hair inside the cutoff ({want} vs {cutoff})"
+        );
+        match BoundedBallQuery::new(&ball).query(&pose, cutoff) {
+            Bounded::AtMost(s) => assert!(
+                (s - want).abs() <= 1e-12 * (offset + reach),
+                "case {k}: {s} vs {want}"
+            ),
+            Bounded::Above => panic!(
+                "case {k}: a pair at signed distance {want} within the cutoff {cutoff} is missed"
+            ),
+        }
+    }
+}
+
 /// Twice the signed area of `a b p` (positive when `p` is left of `a b`), from the library's
 /// exact orientation.
 fn left(a: [f64; 2], b: [f64; 2], p: [f64; 2]) -> f64 {
