@@ -1181,6 +1181,83 @@ mod tests {
         }
     }
 
+    /// Each obstacle's union arcs ([`UnionArcs`]) end inside a disc that covers the circle
+    /// there (the covered intervals are recorded shrunk by their error, so the computed arcs
+    /// hold the exact ones), and their error is positive wherever a disc covers part of the
+    /// circle. Random fields of equal and of unequal radii, at the origin and at 1e3; an end is
+    /// checked where its nearest disc crosses the circle at an angle whose sine is at least
+    /// 0.7, so that the check's own rounding (a few units in the last place) stays below the
+    /// recorded error (at least 66 units in the last place of an angle) times the radius.
+    #[test]
+    fn union_arcs_end_inside_a_covering_disc_and_carry_their_error() {
+        let mut rng = ChaCha8Rng::seed_from_u64(12);
+        let (mut ends, mut partial) = (0usize, 0usize);
+        for case in 0..8 {
+            let off = if case % 2 == 0 { 0.0 } else { 1e3 };
+            let obstacles: Vec<Disc> = (0..120)
+                .map(|_| {
+                    let r = if case % 4 < 2 {
+                        0.4
+                    } else {
+                        rng.random_range(0.2..0.6)
+                    };
+                    Disc::new(
+                        off + rng.random_range(-5.0..5.0),
+                        off + rng.random_range(-5.0..5.0),
+                        r,
+                    )
+                })
+                .collect();
+            let object = [Disc::new(0.0, 0.0, 0.3), Disc::new(1.5, 0.0, 0.3)];
+            let tol = 1e-9;
+            let ball = BallModel::from_discs(obstacles.clone(), object.to_vec());
+            let union = UnionArcs::new(&ball, &object, tol);
+            let obs = ball.obstacles();
+            for (ko, o) in obs.iter().enumerate() {
+                let (arcs, s) = union.arcs(&ball, 0, ko);
+                let rho = object[0].r + o.r + tol;
+                let rad = |k: usize| object[0].r + obs[k].r + tol;
+                let whole = arcs.len() == 1 && arcs[0] == [0.0, TAU];
+                if !arcs.is_empty() && !whole {
+                    partial += 1;
+                    assert!(s > 0.0, "case {case}, obstacle {ko}: error {s}");
+                }
+                for a in arcs.iter().flat_map(|arc| *arc) {
+                    if a == 0.0 || a == TAU {
+                        continue;
+                    }
+                    let (sn, cs) = a.sin_cos();
+                    let p = [o.x + rho * cs, o.y + rho * sn];
+                    let others = (0..obs.len()).filter(|&k| k != ko);
+                    let gap = |k: usize| signed_gap(p, [obs[k].x, obs[k].y], rad(k));
+                    let nearest = others
+                        .clone()
+                        .min_by(|&i, &j| gap(i).abs().total_cmp(&gap(j).abs()))
+                        .expect("other discs");
+                    let (n1, n2) = ([cs, sn], {
+                        let d = [p[0] - obs[nearest].x, p[1] - obs[nearest].y];
+                        let l = d[0].hypot(d[1]);
+                        [d[0] / l, d[1] / l]
+                    });
+                    if (n1[0] * n2[1] - n1[1] * n2[0]).abs() < 0.7 {
+                        continue;
+                    }
+                    ends += 1;
+                    assert!(
+                        others.clone().any(|k| gap(k) < 0.0),
+                        "case {case}, obstacle {ko}: the arc end at {a} is outside every other \
+                         disc (nearest {})",
+                        gap(nearest)
+                    );
+                }
+            }
+        }
+        assert!(
+            ends > 500 && partial > 100,
+            "{ends} ends, {partial} partial"
+        );
+    }
+
     /// A ring of overlapping obstacle discs and a region whose vertices are the ring's
     /// collision centres: the exposed-arc area is certified (no fallback), agrees with the
     /// per-triangle areas and does not change when every obstacle is given twice.
