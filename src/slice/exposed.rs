@@ -17,20 +17,20 @@
 //! its area or with the number of discs buried in the walls; the same pass gives the swept
 //! band, which needs the same arcs and the same neighbours.
 //!
-//! **Which arcs are exposed.** The discs of one object disc translate together, so the arcs of
-//! each circle that no other disc of the same object disc holds are computed once per
-//! solution, on first use ([`UnionArcs`], in the obstacles' frame, with the rounding of the centres at any
-//! orientation as an error of their differences); at `psi` only the discs of the other object
-//! discs are tested. Every covered interval `[alpha - g, alpha + g]` comes with a bound `e` on
-//! the error of its ends ([`Gap::cover`]): `alpha` from `atan2` of the centres' difference,
-//! `g` from `acos` of the law of cosines (with `rho^2 - r^2` as a product), whose argument's
-//! error `dc` gives `|dg| <= min(dc / sqrt(1 - (|c| + dc)^2), (pi / sqrt 2) sqrt(dc))` (the
-//! derivative bound; `acos` is 1/2-Hölder with that constant). The interval is recorded
-//! shrunk by `e`, so it lies inside the exact one and the computed exposed set `E'` holds the
-//! exact one `E`; `E' minus E` has total angle at most `4 e` per covering disc. Decisions that
-//! need no bound (certainly disjoint, certainly holding the whole circle, certainly inside it)
-//! carry a relative margin; of two equal discs (equal computed centres and radii: equal at
-//! every orientation) the later is left out.
+//! **Which arcs are exposed.** The discs of one object disc translate together, so the arcs of each
+//! circle that no other disc of the same object disc holds are computed once per solution, each
+//! obstacle's on first use ([`UnionArcs`], in the obstacles' frame, with the rounding of the
+//! centres at any orientation as an error of their differences); at `psi` only the discs of the
+//! other object discs are tested. Every covered interval `[alpha - g, alpha + g]` comes with a
+//! bound `e` on the error of its ends ([`Gap::cover`]): `alpha` from `atan2` of the centres'
+//! difference, `g` from `acos` of the law of cosines (with `rho^2 - r^2` as a product), whose
+//! argument's error `dc` gives `|dg| <= min(dc / sqrt(1 - (|c| + dc)^2), (pi / sqrt 2) sqrt(dc))`
+//! (the derivative bound; `acos` is 1/2-Hölder with that constant). The interval is recorded shrunk
+//! by `e`, so it lies inside the exact one and the computed exposed set `E'` holds the exact one
+//! `E`; `E' minus E` has total angle at most `4 e` per covering disc. Decisions that need no bound
+//! (certainly disjoint, certainly holding the whole circle, certainly inside it) carry a relative
+//! margin; of two equal discs (equal computed centres and radii: equal at every orientation) the
+//! later is left out.
 //!
 //! **Which arcs are inside `T`.** Only the pieces of each circle's own arcs within reach of
 //! `T` are kept (the band needs those within the sweep's reach). Each exposed arc is cut in
@@ -608,7 +608,6 @@ pub(super) fn exposed_pass(
     // The rounding of a piece's midpoint and of the distances to the triangles and edges, and
     // the centres' own error.
     let m = 64.0 * EPS * (mag + rho_max) + 4.0 * ae;
-    let margin = m;
     // All discs binned by cells `2 rho_max` wide, for the boundary vertices' inside test of
     // [`green_area`].
     let centres: Vec<[f64; 2]> = discs.iter().map(|d| d.q).collect();
@@ -691,7 +690,7 @@ pub(super) fn exposed_pass(
         }
         let mut full = [false; 2];
         let groups_bins = members.iter().zip(&group_bins).enumerate();
-        'cover: for (g, (m, (gb, rb))) in groups_bins {
+        'cover: for (g, (mem, (gb, rb))) in groups_bins {
             if g == da.obj as usize {
                 continue;
             }
@@ -701,7 +700,7 @@ pub(super) fn exposed_pass(
             );
             for row in gb.rows_in_box(qlo, qhi) {
                 for &i in row {
-                    let b = m[i as usize];
+                    let b = mem[i as usize];
                     let db = discs[b as usize];
                     // A disc that misses the near pieces' box covers none of them.
                     let rb = (db.r + tol) * (1.0 + 1e-9) + 4.0 * ae;
@@ -712,7 +711,7 @@ pub(super) fn exposed_pass(
                     // the midpoints and distances, `m`): its interval, if any, meets the
                     // window only between near pieces, where nothing is kept.
                     let misses = |&(p, e): &([f64; 2], f64)| {
-                        let reach = rb + e + margin;
+                        let reach = rb + e + m;
                         (db.q[0] - p[0]).powi(2) + (db.q[1] - p[1]).powi(2) >= reach * reach
                     };
                     if pieces.iter().all(misses) {
