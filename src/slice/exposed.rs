@@ -1139,6 +1139,52 @@ mod tests {
         assert_eq!(holds(2.0, f64::NAN, [1.9, 2.1]), (false, 0));
     }
 
+    /// The squared distance from a point to a segment (the boundary edges' nearness test
+    /// rests on it: too large a value would let an exposed piece that crosses the region's
+    /// boundary count by its midpoint) against the nearest of 20,001 points along the segment,
+    /// with degenerate, short and long segments, points beside, beyond and on them, at the
+    /// origin and at 1e6.
+    #[test]
+    fn point_segment_distance_is_the_distance_to_the_nearest_point() {
+        let mut rng = ChaCha8Rng::seed_from_u64(21);
+        for case in 0..600 {
+            let off = if case % 3 == 2 { 1e6 } else { 0.0 };
+            let a = [
+                off + rng.random_range(-3.0..3.0),
+                off + rng.random_range(-3.0..3.0),
+            ];
+            let len = [0.0, 1e-3, 1.0, 5.0][case % 4];
+            let t = rng.random_range(0.0..TAU);
+            let b = [a[0] + len * t.cos(), a[1] + len * t.sin()];
+            let p = match case % 5 {
+                // On the segment's line, beyond either end or on it.
+                0 => {
+                    let s = rng.random_range(-1.5..2.5);
+                    [a[0] + s * (b[0] - a[0]), a[1] + s * (b[1] - a[1])]
+                }
+                _ => [
+                    a[0] + rng.random_range(-6.0..6.0),
+                    a[1] + rng.random_range(-6.0..6.0),
+                ],
+            };
+            let n = 20_000;
+            let sampled = (0..=n)
+                .map(|k| {
+                    let s = k as f64 / n as f64;
+                    let q = [a[0] + s * (b[0] - a[0]), a[1] + s * (b[1] - a[1])];
+                    (p[0] - q[0]).hypot(p[1] - q[1])
+                })
+                .fold(f64::INFINITY, f64::min);
+            let got = point_segment_distance2([a, b], p).sqrt();
+            // The sampled points are at most half a step from the nearest point.
+            let slack = 0.5 * len / n as f64 + 1e-9 * (1.0 + off);
+            assert!(
+                got <= sampled + 1e-9 * (1.0 + off) && got >= sampled - slack,
+                "case {case}: {got} against {sampled} (segment {a:?} {b:?}, point {p:?})"
+            );
+        }
+    }
+
     /// The free parts within the kept intervals, against a dense sampling of the circle.
     #[test]
     fn free_within_is_the_complement_inside_the_kept_intervals() {
