@@ -277,6 +277,9 @@ fn free_within(iv: &mut [[f64; 2]], keep: &[[f64; 2]], out: &mut Vec<[f64; 2]>) 
     }
 }
 
+/// One obstacle's union arcs and the bound on the total angle they may be off by.
+type ObstacleArcs = (Vec<[f64; 2]>, f64);
+
 /// Per object disc `i` and obstacle disc `j`, the arcs of the circle of
 /// `B(X_j, r_i + R_j + tol)` that no other `B(X_k, r_i + R_k + tol)` holds (computed, with the
 /// bound `s` on the total angle they may be off by), in the obstacles' frame: the union of one
@@ -292,7 +295,7 @@ pub struct UnionArcs {
     /// The bound on the error of the centres' differences at any orientation.
     ae: f64,
     /// Per distinct object radius, per obstacle: its arcs and their error `s`, once computed.
-    sets: Vec<Vec<OnceLock<(Vec<[f64; 2]>, f64)>>>,
+    sets: Vec<Vec<OnceLock<ObstacleArcs>>>,
 }
 
 impl UnionArcs {
@@ -332,7 +335,7 @@ impl UnionArcs {
 
     /// The arcs of object radius `radii[set]`'s collision disc with obstacle `ko` of `ball`
     /// (the ball model `new` was given), and their error.
-    fn compute(&self, ball: &BallModel, set: usize, ko: usize) -> (Vec<[f64; 2]>, f64) {
+    fn compute(&self, ball: &BallModel, set: usize, ko: usize) -> ObstacleArcs {
         let (r, tol, ae) = (self.radii[set], self.tol, self.ae);
         let obstacles = ball.obstacles();
         let r_max = ball.max_obstacle_radius();
@@ -1183,6 +1186,84 @@ mod tests {
                 "case {case}: {got} against {sampled} (segment {a:?} {b:?}, point {p:?})"
             );
         }
+    }
+
+    /// The near pieces of a circle's own arcs hold every point of the arcs within reach of
+    /// the triangles (an exact distance, sampled densely along the arcs), for arcs from a
+    /// hundredth of a turn to the whole circle (long arcs are cut into several pieces) and
+    /// triangles of every size around the circle.
+    #[test]
+    fn near_pieces_hold_every_point_of_the_arcs_within_reach() {
+        use crate::geometry::point_triangle_distance2;
+        let mut rng = ChaCha8Rng::seed_from_u64(30);
+        let (mut near_points, mut cut) = (0usize, 0usize);
+        for case in 0..200 {
+            let q = [rng.random_range(-2.0..2.0), rng.random_range(-2.0..2.0)];
+            let rho = rng.random_range(0.5..3.0);
+            let tris: Vec<[[f64; 2]; 3]> = (0..rng.random_range(1..6))
+                .map(|_| {
+                    let c = [
+                        q[0] + rng.random_range(-4.0..4.0),
+                        q[1] + rng.random_range(-4.0..4.0),
+                    ];
+                    let s = rng.random_range(0.05..2.0);
+                    [0, 1, 2].map(|_| {
+                        [
+                            c[0] + rng.random_range(-s..s),
+                            c[1] + rng.random_range(-s..s),
+                        ]
+                    })
+                })
+                .collect();
+            let mut own: Vec<[f64; 2]> = Vec::new();
+            let mut at = 0.0;
+            while at < TAU {
+                let lo: f64 = at + rng.random_range(0.0..1.0);
+                let hi = (lo + rng.random_range(0.06..TAU)).min(TAU);
+                if lo < hi {
+                    own.push([lo, hi]);
+                    cut += usize::from(hi - lo > PIECE);
+                }
+                at = hi + 0.05;
+            }
+            let within = rng.random_range(0.0..0.5);
+            let (index, boundary) = (TriangleIndex::new(&tris), RegionBoundary::new(&tris));
+            let (mut near, mut pieces) = (Vec::new(), Vec::new());
+            near_pieces(
+                &own,
+                q,
+                rho,
+                within,
+                &index,
+                &boundary,
+                &mut near,
+                &mut pieces,
+                &mut None,
+            );
+            for arc in &own {
+                for k in 0..=400 {
+                    let t = arc[0] + (arc[1] - arc[0]) * k as f64 / 400.0;
+                    let p = [q[0] + rho * t.cos(), q[1] + rho * t.sin()];
+                    let d2 = tris
+                        .iter()
+                        .map(|tr| point_triangle_distance2(tr, p))
+                        .fold(f64::INFINITY, f64::min);
+                    if d2 > within * within * (1.0 - 1e-6) {
+                        continue;
+                    }
+                    near_points += 1;
+                    assert!(
+                        near.iter().any(|n| n[0] - 1e-12 <= t && t <= n[1] + 1e-12),
+                        "case {case}: angle {t} of arc {arc:?} is within reach but in no near \
+                         piece {near:?}"
+                    );
+                }
+            }
+        }
+        assert!(
+            near_points > 2000 && cut > 100,
+            "{near_points} points, {cut} long arcs"
+        );
     }
 
     /// The free parts within the kept intervals, against a dense sampling of the circle.

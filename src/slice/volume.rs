@@ -1079,7 +1079,7 @@ pub(super) struct TriangleIndex {
 }
 
 impl TriangleIndex {
-    fn new(tris: &[[[f64; 2]; 3]]) -> Self {
+    pub(super) fn new(tris: &[[[f64; 2]; 3]]) -> Self {
         let items = tris
             .iter()
             .map(|t| {
