@@ -1817,20 +1817,22 @@ mod tests {
     }
 
     /// Two object discs whose unions nearly coincide and move apart: a row of obstacles at
-    /// period 2 and object discs at `+-(1 - delta / 2, 0)`, so at `theta` near 0 the second
+    /// period `2 l` and object discs at `+-(l - delta / 2, 0)`, so at `theta` near 0 the second
     /// union is the first shifted by `delta` along the row while they translate in opposite
     /// directions across it. Each union's boundary lies inside the other's by at most `delta`,
     /// less than the sweep's reach: it is exposed to the sweep and must be counted (an
     /// exposure test that ignores the reach drops half of it and fails here).
     #[test]
     fn swept_bounds_count_the_boundary_another_object_disc_hides() {
-        for (off, delta) in [(0.0, 0.05), (1e6, 0.03)] {
+        // Levers of 1 and of 3 (the reach `h (|Y_i| + |Y_k|)` far above 1 there: a reach
+        // divided by the levers instead hides most of it).
+        for (off, delta, l) in [(0.0, 0.05, 1.0), (1e6, 0.03, 1.0), (0.0, 0.05, 3.0)] {
             let obstacles: Vec<Disc> = (-3..=3)
-                .map(|k| Disc::new(off + 2.0 * k as f64, off, 0.5))
+                .map(|k| Disc::new(off + 2.0 * l * k as f64, off, 0.5))
                 .collect();
             let object = [
-                Disc::new(1.0 - 0.5 * delta, 0.0, 0.3),
-                Disc::new(-1.0 + 0.5 * delta, 0.0, 0.3),
+                Disc::new(l - 0.5 * delta, 0.0, 0.3),
+                Disc::new(-l + 0.5 * delta, 0.0, 0.3),
             ];
             // Not loose by construction: the lower side's band is within twice the truth.
             let used = swept_against_reference(obstacles, &object, off, -0.075, 0.15);
