@@ -1266,6 +1266,75 @@ mod tests {
         );
     }
 
+    /// The region's two nearness tests against brute force: `may_reach_triangles` must answer
+    /// true wherever some triangle comes within the distance, and `near` wherever some boundary
+    /// edge does (exact distances to every triangle and to every edge no other triangle shares),
+    /// for regions of 1 to 40 triangles, points inside, beside and far from them.
+    #[test]
+    fn region_nearness_tests_never_miss_a_near_triangle_or_edge() {
+        use crate::geometry::point_triangle_distance2;
+        let mut rng = ChaCha8Rng::seed_from_u64(40);
+        let (mut near_tri, mut near_edge) = (0usize, 0usize);
+        for case in 0..300 {
+            let off = if case % 3 == 2 { 1e5 } else { 0.0 };
+            // A fan of triangles around a centre: shared edges inside, a boundary outside.
+            let c = [
+                off + rng.random_range(-3.0..3.0),
+                off + rng.random_range(-3.0..3.0),
+            ];
+            let n = rng.random_range(1..40usize);
+            let ring: Vec<[f64; 2]> = (0..=n)
+                .map(|k| {
+                    let t = k as f64 / n as f64 * TAU * rng.random_range(0.3..1.0);
+                    let r = rng.random_range(0.5..4.0);
+                    [c[0] + r * t.cos(), c[1] + r * t.sin()]
+                })
+                .collect();
+            let tris: Vec<[[f64; 2]; 3]> = ring.windows(2).map(|w| [c, w[0], w[1]]).collect();
+            let boundary = RegionBoundary::new(&tris);
+            let edges: Vec<[[f64; 2]; 2]> = ring
+                .windows(2)
+                .map(|w| [w[0], w[1]])
+                .chain([[c, ring[0]], [c, ring[n]]])
+                .collect();
+            for _ in 0..200 {
+                let p = [
+                    c[0] + rng.random_range(-7.0..7.0),
+                    c[1] + rng.random_range(-7.0..7.0),
+                ];
+                let dist = rng.random_range(0.0..2.0);
+                let dt = tris
+                    .iter()
+                    .map(|t| point_triangle_distance2(t, p))
+                    .fold(f64::INFINITY, f64::min)
+                    .sqrt();
+                if dt < dist * (1.0 - 1e-6) {
+                    near_tri += 1;
+                    assert!(
+                        boundary.may_reach_triangles(p, dist),
+                        "case {case}: a triangle {dt} from {p:?}, within {dist}, is missed"
+                    );
+                }
+                let de = edges
+                    .iter()
+                    .map(|&e| point_segment_distance2(e, p))
+                    .fold(f64::INFINITY, f64::min)
+                    .sqrt();
+                if de < dist * (1.0 - 1e-6) {
+                    near_edge += 1;
+                    assert!(
+                        boundary.near(p, dist),
+                        "case {case}: a boundary edge {de} from {p:?}, within {dist}, is missed"
+                    );
+                }
+            }
+        }
+        assert!(
+            near_tri > 5000 && near_edge > 5000,
+            "{near_tri} {near_edge}"
+        );
+    }
+
     /// The free parts within the kept intervals, against a dense sampling of the circle.
     #[test]
     fn free_within_is_the_complement_inside_the_kept_intervals() {
