@@ -647,6 +647,8 @@ pub(super) fn exposed_pass(
     } = scratch;
     // The last triangle a near piece was found near (consecutive circles are neighbours).
     let mut last_tri = None;
+    // The last disc found to hold a circle's near pieces (see `holds` below).
+    let mut last_holder: Option<u32> = None;
     free.clear();
     span.clear();
     which.clear();
@@ -692,8 +694,40 @@ pub(super) fn exposed_pass(
             v.clear();
         }
         let mut full = [false; 2];
+        // Side `k` of disc `b`: its radius, and whether it holds every near piece's disc
+        // (with the rounding `m` of the midpoints and distances, and for the band, whose
+        // centres are the exact ones, their error): then it holds the near pieces, and that
+        // side needs no interval.
+        let radius = |db: &UnionDisc, k: usize| {
+            if k == 0 {
+                db.r + tol
+            } else {
+                db.r - h * (ga.lever + groups[db.obj as usize].lever)
+            }
+        };
+        let holds = |db: &UnionDisc, k: usize| {
+            let inner = radius(db, k) * (1.0 - 4.0 * EPS) - m - [0.0, 4.0 * ae][k];
+            pieces.iter().all(|&(p, e)| {
+                let r = inner - e;
+                let d2 = (db.q[0] - p[0]).powi(2) + (db.q[1] - p[1]).powi(2);
+                r > 0.0 && d2 * (1.0 + 8.0 * EPS) <= r * r
+            })
+        };
+        // The disc that held the last circle's pieces first: neighbouring circles are often
+        // held by the same disc, and then the search below is not needed.
+        if let Some(b) = last_holder {
+            let db: &UnionDisc = &discs[b as usize];
+            if db.obj != da.obj {
+                for (k, f) in full.iter_mut().enumerate() {
+                    *f = !(k > 0 && ga.lever == 0.0) && holds(db, k);
+                }
+            }
+        }
         let groups_bins = members.iter().zip(&group_bins).enumerate();
         'cover: for (g, (mem, (gb, rb))) in groups_bins {
+            if full[0] && (ga.lever == 0.0 || full[1]) {
+                break 'cover;
+            }
             if g == da.obj as usize {
                 continue;
             }
@@ -720,6 +754,15 @@ pub(super) fn exposed_pass(
                     if pieces.iter().all(misses) {
                         continue;
                     }
+                    for (k, f) in full.iter_mut().enumerate() {
+                        if !(*f || k > 0 && ga.lever == 0.0) && holds(&db, k) {
+                            *f = true;
+                            last_holder = Some(b);
+                        }
+                    }
+                    if full[0] && (ga.lever == 0.0 || full[1]) {
+                        break 'cover;
+                    }
                     // The area's union has the computed centres (exact numbers); the band's
                     // the exact `X - Rot(psi) Y`, within `ae` of them.
                     let gaps = {
@@ -728,8 +771,7 @@ pub(super) fn exposed_pass(
                         [g, e]
                     };
                     let mut dir = None;
-                    let lb = groups[db.obj as usize].lever;
-                    let radii = [db.r + tol, db.r - h * (ga.lever + lb)];
+                    let radii = [radius(&db, 0), radius(&db, 1)];
                     for k in 0..2 {
                         if full[k] || (k > 0 && ga.lever == 0.0) {
                             continue;
@@ -1558,6 +1600,36 @@ mod tests {
         });
         assert!(green.is_none(), "{green:?}");
         assert!(tri.lower > 0.0);
+    }
+
+    /// Where a boundary edge of the region leaves the union between two discs that hold its
+    /// ends (every boundary vertex inside a disc, the edge's middle free), exposed arcs cross
+    /// the edge: the pieces there stay near the boundary, so the caller falls back (counting
+    /// such a piece by its midpoint would measure a pocket that T's edge cuts).
+    #[test]
+    fn exposed_arc_area_falls_back_when_an_edge_crosses_a_gap_between_discs() {
+        let object = vec![Disc::new(0.0, 0.0, 0.5)];
+        for (gap, off) in [(0.2, 0.0), (1.0, 0.0), (0.2, 1e5), (0.01, 0.0)] {
+            let b = [off + 3.0 + gap, off];
+            let obstacles = vec![Disc::new(off, off, 1.0), Disc::new(b[0], b[1], 1.0)];
+            let sl = SliceInterval {
+                phi: 0.05,
+                lo: 0.0,
+                hi: 0.1,
+            };
+            // A thin triangle from one centre to the other, its third vertex inside the first
+            // disc: its edges from the far centre cross the gap.
+            let free = [FreeTriangle {
+                p: [[off, off], b, [off, off + 0.5]],
+                rad: [0.0; 3],
+                comp: 0,
+            }];
+            let (green, tri) = with_geometry(obstacles, &object, 1e-9 * (1.0 + off), |geo| {
+                geo.areas_at_middle(&sl, free.iter())
+            });
+            assert!(tri.lower > 0.0, "{gap}: the gap holds free area: {tri:?}");
+            assert!(green.is_none(), "{gap} {off}: {green:?} against {tri:?}");
+        }
     }
 
     /// On real components (the paper's scene in tight and paper mode, a maze, a closed

@@ -86,7 +86,7 @@ use super::cells::FreeTriangle;
 use super::exposed::{exposed_pass, ExposedScratch, RegionBoundary, UnionArcs, UnionDisc};
 use super::partition::SliceInterval;
 use crate::collision::BallModel;
-use crate::geometry::{point_box_distance2, point_triangle_distance2, Disc, PointBins};
+use crate::geometry::{point_box_distance2, point_triangle_distance2, Disc};
 use rstar::primitives::{GeomWithData, Rectangle};
 use rstar::{RTree, AABB};
 use std::cell::OnceCell;
@@ -692,15 +692,131 @@ pub struct VolumeGeometry<'a> {
     pub refine: u32,
 }
 
+/// Regions of at most this many triangles are not gridded by [`TriangleCells`] (on paper:R=4,
+/// about 35 per region, the grid took the pairs' search from 19M to 67M instructions).
+const FEW_TRIANGLES: usize = 64;
+
+/// Triangles listed by the cells of a uniform grid (compressed rows): a triangle is listed in
+/// every cell whose centre lies within `pad` plus half the cell's diagonal of it (with margins
+/// for the rounding), so every point within `pad` of a triangle lies in a cell that lists it.
+/// For the pairs near a region: a long thin triangle is listed only along itself, where its
+/// box would cover much of a room.
+struct TriangleCells {
+    lo: [f64; 2],
+    hi: [f64; 2],
+    cell: f64,
+    n: [usize; 2],
+    start: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl TriangleCells {
+    fn new(tris: &[[[f64; 2]; 3]], pad: f64) -> Self {
+        let boxes: Vec<([f64; 2], [f64; 2])> = tris
+            .iter()
+            .map(|t| {
+                let (a, b) = super::graph::tri_box(t);
+                ([a[0] - pad, a[1] - pad], [b[0] + pad, b[1] + pad])
+            })
+            .collect();
+        let (mut lo, mut hi) = ([f64::MAX; 2], [f64::MIN; 2]);
+        for (a, b) in &boxes {
+            for k in 0..2 {
+                lo[k] = lo[k].min(a[k]);
+                hi[k] = hi[k].max(b[k]);
+            }
+        }
+        let extent = (hi[0] - lo[0]).max(hi[1] - lo[1]);
+        // Cells of half the reach, at most 64 per side.
+        let cell = (0.5 * pad).max(extent / 64.0);
+        let mut grid = Self {
+            lo,
+            hi,
+            cell,
+            n: [1, 1],
+            start: vec![0, tris.len() as u32],
+            items: (0..tris.len() as u32).collect(),
+        };
+        let n = [0, 1].map(|k| (hi[k] - lo[k]) / cell);
+        if !(lo[0] <= hi[0] && lo[1] <= hi[1] && cell > 0.0 && n[0] <= 64.5 && n[1] <= 64.5) {
+            // Not finite (or empty): one cell that lists every triangle.
+            grid.lo = [f64::NEG_INFINITY; 2];
+            grid.hi = [f64::INFINITY; 2];
+            grid.cell = f64::INFINITY;
+            return grid;
+        }
+        if tris.len() <= FEW_TRIANGLES {
+            // Few triangles: one cell, the hull only (the grid would cost more than it saves).
+            grid.cell = f64::INFINITY;
+            return grid;
+        }
+        let n = n.map(|v| v as usize + 1);
+        grid.n = n;
+        let mag = lo[0]
+            .abs()
+            .max(lo[1].abs())
+            .max(hi[0].abs())
+            .max(hi[1].abs());
+        let reach = (pad + cell * std::f64::consts::FRAC_1_SQRT_2) * (1.0 + 1e-9) + 1e-9 * mag;
+        let mut listed: Vec<(u32, u32)> = Vec::new();
+        for (t, (tri, (a, b))) in tris.iter().zip(&boxes).enumerate() {
+            let i0 = [0, 1].map(|k| grid.index(a[k], k));
+            let i1 = [0, 1].map(|k| grid.index(b[k], k));
+            for y in i0[1]..=i1[1] {
+                for x in i0[0]..=i1[0] {
+                    let c = [
+                        lo[0] + (x as f64 + 0.5) * cell,
+                        lo[1] + (y as f64 + 0.5) * cell,
+                    ];
+                    if point_triangle_distance2(tri, c) <= reach * reach {
+                        listed.push(((y * n[0] + x) as u32, t as u32));
+                    }
+                }
+            }
+        }
+        // `listed` is in triangle order: a stable sort by cell keeps it so within a cell.
+        listed.sort_by_key(|&(c, _)| c);
+        grid.start = vec![0; n[0] * n[1] + 1];
+        for &(c, _) in &listed {
+            grid.start[c as usize + 1] += 1;
+        }
+        for c in 0..n[0] * n[1] {
+            grid.start[c + 1] += grid.start[c];
+        }
+        grid.items = listed.into_iter().map(|(_, t)| t).collect();
+        grid
+    }
+
+    /// The cell of coordinate `v` on axis `k`, clamped to the grid (`(v - lo) / cell` rounds
+    /// monotonically in `v` and `as` saturates, so a point inside a box lands in a cell of the
+    /// box's range).
+    fn index(&self, v: f64, k: usize) -> usize {
+        (((v - self.lo[k]) / self.cell) as usize).min(self.n[k] - 1)
+    }
+
+    /// The triangles listed in the cell of `p`; none outside the grown boxes' hull, where no
+    /// triangle is within `pad`.
+    fn at(&self, p: [f64; 2]) -> &[u32] {
+        if !(0..2).all(|k| self.lo[k] <= p[k] && p[k] <= self.hi[k]) {
+            return &[];
+        }
+        if self.n == [1, 1] {
+            return &self.items;
+        }
+        let c = self.index(p[1], 1) * self.n[0] + self.index(p[0], 0);
+        &self.items[self.start[c] as usize..self.start[c + 1] as usize]
+    }
+}
+
 impl VolumeGeometry<'_> {
     /// Per triangle of `tris`, every obstacle-object pair whose collision disc may touch it in
     /// some sub-interval of `sl`. `arms` holds, per object disc, `Rot(mid) Y` and the lever
-    /// `|Y|` ([`Self::arms`]). The obstacles near the triangles are binned once
-    /// ([`PointBins`]); each triangle then tests those of the cells its reach meets. Also
-    /// returns the union of the lists, each pair once (the collision discs whose boundaries
-    /// may sweep). With `per_triangle` false only the union is built (the same pairs in the
-    /// same order: a pair enters it at the first triangle it touches), and a pair already in
-    /// it is not tested again.
+    /// `|Y|` ([`Self::arms`]). Per object disc, each obstacle in the triangles' box (shifted by
+    /// the arm and grown by the reach) is tested against the triangles whose grown boxes hold
+    /// it, the one it last met first. Also returns the union of the lists, each pair once (the
+    /// collision discs whose boundaries may sweep), by object disc and then obstacle. With
+    /// `per_triangle` false only the union is built (the same pairs in the same order), and a
+    /// pair stops at the first triangle it touches.
     fn pairs_near(
         &self,
         tris: &[[[f64; 2]; 3]],
@@ -734,7 +850,7 @@ impl VolumeGeometry<'_> {
             lo = [lo[0].min(a[0]), lo[1].min(a[1])];
             hi = [hi[0].max(b[0]), hi[1].max(b[1])];
         }
-        // The obstacles that some triangle shifted by some arm can reach, binned.
+        // The obstacles that some triangle shifted by some arm can reach.
         let (mut blo, mut bhi) = ([f64::MAX; 2], [f64::MIN; 2]);
         for (arm, &e) in arms.iter().zip(&reach) {
             for k in 0..2 {
@@ -744,54 +860,90 @@ impl VolumeGeometry<'_> {
             }
         }
         let obstacles = self.ball.obstacles();
-        let near: Vec<usize> = self.ball.obstacle_indices_in_box(blo, bhi).collect();
-        let centres: Vec<[f64; 2]> = near
-            .iter()
-            .map(|&k| [obstacles[k].x, obstacles[k].y])
-            .collect();
+        let mut near: Vec<usize> = self.ball.obstacle_indices_in_box(blo, bhi).collect();
+        near.sort_unstable();
+        // The triangles by the cells of a grid whose centres lie within the largest reach, a
+        // margin for the rounding of the shifts below and half a cell's diagonal of them: an
+        // obstacle `X` within reach of a triangle shifted by an arm has `X - arm` in a cell
+        // that lists the triangle.
         let e_max = reach.iter().copied().fold(0.0, f64::max);
-        let bins = PointBins::new(&centres, e_max);
-        // Per object disc and near obstacle, whether the pair is in `all` yet.
-        let mut seen = vec![false; near.len() * self.object.len()];
-        for (ti, t) in tris.iter().enumerate() {
-            for (obj, ((d, arm), &e)) in self.object.iter().zip(arms).zip(&reach).enumerate() {
-                let moved = t.map(|v| [v[0] + arm.rot[0], v[1] + arm.rot[1]]);
-                let (a, b) = super::graph::tri_box(&moved);
-                let pad = e * (1.0 + 1e-9);
+        let mag = lo[0]
+            .abs()
+            .max(lo[1].abs())
+            .max(hi[0].abs())
+            .max(hi[1].abs())
+            + arms.iter().map(|a| a.lever).fold(0.0, f64::max);
+        let grid = TriangleCells::new(tris, e_max * (1.0 + 1e-9) + 1e-9 * (mag + e_max));
+        // Per object disc: the triangles shifted by its arm and their boxes grown by its reach.
+        let mut moved = Vec::with_capacity(tris.len());
+        for (obj, ((d, arm), &e)) in self.object.iter().zip(arms).zip(&reach).enumerate() {
+            moved.clear();
+            let pad = e * (1.0 + 1e-9);
+            let (mut olo, mut ohi) = ([f64::MAX; 2], [f64::MIN; 2]);
+            for t in tris {
+                let m = t.map(|v| [v[0] + arm.rot[0], v[1] + arm.rot[1]]);
+                let (a, b) = super::graph::tri_box(&m);
                 let (qlo, qhi) = ([a[0] - pad, a[1] - pad], [b[0] + pad, b[1] + pad]);
-                for i in bins.in_box(qlo, qhi) {
-                    if !per_triangle && seen[obj * near.len() + i as usize] {
-                        continue;
-                    }
-                    let c = centres[i as usize];
-                    // Outside the padded box is farther than the reach (and a cheap test);
-                    // within reach of a vertex is within reach of the triangle.
-                    let in_box = (0..2).all(|k| qlo[k] <= c[k] && c[k] <= qhi[k]);
-                    let e2 = e * e;
-                    let near_vertex = || {
-                        moved
-                            .iter()
-                            .any(|v| (v[0] - c[0]).powi(2) + (v[1] - c[1]).powi(2) <= e2)
+                for k in 0..2 {
+                    olo[k] = olo[k].min(qlo[k]);
+                    ohi[k] = ohi[k].max(qhi[k]);
+                }
+                moved.push((m, qlo, qhi));
+            }
+            let e2 = e * e;
+            let mut last = 0u32;
+            for &k in &near {
+                let c = [obstacles[k].x, obstacles[k].y];
+                // Outside every grown box is farther than the reach from every triangle.
+                if (0..2).any(|a| c[a] < olo[a] || c[a] > ohi[a]) {
+                    continue;
+                }
+                let cell = grid.at([c[0] - arm.rot[0], c[1] - arm.rot[1]]);
+                // Outside the grown box is farther than the reach (and a cheap test); within
+                // reach of a vertex is within reach of the triangle.
+                let touches = |ti: u32| {
+                    let (m, qlo, qhi) = &moved[ti as usize];
+                    let near_vertex = |v: &[f64; 2]| {
+                        (v[0] - c[0]) * (v[0] - c[0]) + (v[1] - c[1]) * (v[1] - c[1]) <= e2
                     };
-                    if !in_box || !(near_vertex() || point_triangle_distance2(&moved, c) <= e2) {
-                        continue;
+                    qlo[0] <= c[0]
+                        && c[0] <= qhi[0]
+                        && qlo[1] <= c[1]
+                        && c[1] <= qhi[1]
+                        && (near_vertex(&m[0])
+                            || near_vertex(&m[1])
+                            || near_vertex(&m[2])
+                            || point_triangle_distance2(m, c) <= e2)
+                };
+                let pair = Pair {
+                    x: c,
+                    y: [d.x, d.y],
+                    r: d.r + obstacles[k].r,
+                    obj: obj as u32,
+                    ob: k as u32,
+                };
+                if per_triangle {
+                    let mut any = false;
+                    for &ti in cell {
+                        if touches(ti) {
+                            out[ti as usize].push(pair);
+                            any = true;
+                        }
                     }
-                    let k = near[i as usize];
-                    let pair = Pair {
-                        x: c,
-                        y: [d.x, d.y],
-                        r: d.r + obstacles[k].r,
-                        obj: obj as u32,
-                        ob: k as u32,
-                    };
-                    if per_triangle {
-                        out[ti].push(pair);
-                    }
-                    let first = &mut seen[obj * near.len() + i as usize];
-                    if !*first {
-                        *first = true;
+                    if any {
                         all.push(pair);
                     }
+                } else if touches(last)
+                    || cell.iter().any(|&ti| {
+                        touches(ti) && {
+                            last = ti;
+                            true
+                        }
+                    })
+                {
+                    // The triangle the last pair met is tried first: neighbours in the list
+                    // are often neighbours in the plane.
+                    all.push(pair);
                 }
             }
         }
@@ -1612,9 +1764,9 @@ mod tests {
                 hi: lo + w,
             };
             let arms = geo.arms(&sl);
-            // One call for many triangles (the obstacles are binned once per call), and one
-            // for a single triangle.
-            let tris: Vec<[[f64; 2]; 3]> = (0..40)
+            // One call for many triangles (few, or enough for the triangles' grid of
+            // `TriangleCells`), and one for a single triangle.
+            let tris: Vec<[[f64; 2]; 3]> = (0..[40, 150][case % 2])
                 .map(|_| {
                     let c = [
                         off + rng.random_range(-5.0..5.0),
