@@ -1602,6 +1602,63 @@ mod tests {
         assert!(tri.lower > 0.0);
     }
 
+    /// One lone collision circle well inside a large region: its whole circle sweeps, so the
+    /// band on each side is `rho |Y|` times the integral over the circle of
+    /// `h^2 / 2 |sin(phi - beta)| + h^3 / 3 |cos(phi - beta)|`, that is `4 (h^2 / 2 + h^3 / 3)`
+    /// (both integrals are 4 over a full turn), for any direction `beta` of the arm.
+    #[test]
+    fn the_band_of_a_lone_circle_is_its_closed_form() {
+        use crate::slice::volume::TriangleIndex;
+        let mut rng = ChaCha8Rng::seed_from_u64(41);
+        for case in 0..40 {
+            let y = [rng.random_range(-3.0..3.0), rng.random_range(-3.0..3.0)];
+            let object = vec![Disc::new(y[0], y[1], 0.5)];
+            let obstacles = vec![Disc::new(0.0, 0.0, 1.0)];
+            let ball = BallModel::from_discs(obstacles, object.clone());
+            let tol = 1e-9;
+            let arcs = UnionArcs::new(&ball, &object, tol);
+            let psi = rng.random_range(0.0..TAU);
+            let h = [0.01, 0.1, 0.4][case % 3];
+            let (sn, cs) = psi.sin_cos();
+            let rot = [cs * y[0] - sn * y[1], sn * y[0] + cs * y[1]];
+            let lever = y[0].hypot(y[1]);
+            let groups = [Arm { rot, lever }];
+            let q = [-rot[0], -rot[1]];
+            let discs = [UnionDisc {
+                q,
+                r: 1.5,
+                obj: 0,
+                ob: 0,
+            }];
+            let (a, b, c, d) = (
+                [q[0] - 5.0, q[1] - 5.0],
+                [q[0] + 5.0, q[1] - 5.0],
+                [q[0] + 5.0, q[1] + 5.0],
+                [q[0] - 5.0, q[1] + 5.0],
+            );
+            let tris = [[a, b, c], [a, c, d]];
+            let (band, _, _) = exposed_pass(
+                &discs,
+                &ball,
+                &arcs,
+                &groups,
+                h,
+                tol,
+                0.0,
+                &TriangleIndex::new(&tris),
+                &RegionBoundary::new(&tris),
+                &mut ExposedScratch::default(),
+            );
+            let want = (1.5 + tol) * lever * 4.0 * (h * h / 2.0 + h * h * h / 3.0);
+            for got in [band.loss, band.gain] {
+                assert!(
+                    got >= want && got <= want * (1.0 + 1e-6),
+                    "case {case}: band {got} against {want}"
+                );
+            }
+        }
+    }
+
     /// Where a boundary edge of the region leaves the union between two discs that hold its
     /// ends (every boundary vertex inside a disc, the edge's middle free), exposed arcs cross
     /// the edge: the pieces there stay near the boundary, so the caller falls back (counting
