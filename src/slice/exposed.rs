@@ -64,7 +64,7 @@
 //! exact ones and differ from `W` by the annuli at every orientation).
 
 use super::sweep::{abs_sin_integral, Band};
-use super::volume::{point_near_triangles, AreaBounds, Arm, TriangleIndex};
+use super::volume::{point_near_triangles, AreaBounds, Arm, TriangleIndex, FEW_TRIANGLES};
 use crate::collision::BallModel;
 use crate::geometry::{point_box_distance2, Disc, PointBins, P2};
 use rstar::primitives::{GeomWithData, Rectangle};
@@ -389,6 +389,9 @@ type EdgeBox = GeomWithData<Rectangle<[f64; 2]>, [[f64; 2]; 2]>;
 /// of its triangles shares, and their vertices.
 pub(super) struct RegionBoundary {
     edges: RTree<EdgeBox>,
+    /// When there are at most [`FEW_TRIANGLES`] edges (and then an empty tree): the edges with
+    /// their boxes, scanned in order (cheaper there than the tree).
+    few: Vec<([f64; 2], [f64; 2], [[f64; 2]; 2])>,
     vertices: Vec<[f64; 2]>,
     /// The largest absolute coordinate of the triangles.
     magnitude: f64,
@@ -464,16 +467,22 @@ impl RegionBoundary {
                 }
             }
         }
-        let items = once
-            .iter()
-            .map(|&(a, b)| {
-                let lo = [a[0].min(b[0]), a[1].min(b[1])];
-                let hi = [a[0].max(b[0]), a[1].max(b[1])];
-                GeomWithData::new(Rectangle::from_corners(lo, hi), [a, b])
-            })
-            .collect();
+        let boxed = once.iter().map(|&(a, b)| {
+            let lo = [a[0].min(b[0]), a[1].min(b[1])];
+            let hi = [a[0].max(b[0]), a[1].max(b[1])];
+            (lo, hi, [a, b])
+        });
+        let (edges, few) = if once.len() <= FEW_TRIANGLES {
+            (RTree::new(), boxed.collect())
+        } else {
+            let items = boxed
+                .map(|(lo, hi, e)| GeomWithData::new(Rectangle::from_corners(lo, hi), e))
+                .collect();
+            (RTree::bulk_load(items), Vec::new())
+        };
         Self {
-            edges: RTree::bulk_load(items),
+            edges,
+            few,
             vertices,
             magnitude,
             origin,
@@ -516,7 +525,18 @@ impl RegionBoundary {
     /// Whether some boundary edge comes within `dist` of `p` (or a hair farther).
     fn near(&self, p: [f64; 2], dist: f64) -> bool {
         let d = dist * (1.0 + 1e-9);
-        let env = AABB::from_corners([p[0] - d, p[1] - d], [p[0] + d, p[1] + d]);
+        let (lo, hi) = ([p[0] - d, p[1] - d], [p[0] + d, p[1] + d]);
+        if !self.few.is_empty() {
+            // The tree's test: the edge's box meets the query's box.
+            return self.few.iter().any(|(a, b, e)| {
+                a[0] <= hi[0]
+                    && lo[0] <= b[0]
+                    && a[1] <= hi[1]
+                    && lo[1] <= b[1]
+                    && point_segment_distance2(*e, p) <= d * d
+            });
+        }
+        let env = AABB::from_corners(lo, hi);
         self.edges
             .locate_in_envelope_intersecting(&env)
             .any(|g| point_segment_distance2(g.data, p) <= d * d)
@@ -1242,7 +1262,9 @@ mod tests {
         for case in 0..200 {
             let q = [rng.random_range(-2.0..2.0), rng.random_range(-2.0..2.0)];
             let rho = rng.random_range(0.5..3.0);
-            let tris: Vec<[[f64; 2]; 3]> = (0..rng.random_range(1..6))
+            // Few triangles (scanned), or more than `FEW_TRIANGLES` (the tree).
+            let count = if case % 4 == 3 { 70..90 } else { 1..6 };
+            let tris: Vec<[[f64; 2]; 3]> = (0..rng.random_range(count))
                 .map(|_| {
                     let c = [
                         q[0] + rng.random_range(-4.0..4.0),
@@ -1311,7 +1333,7 @@ mod tests {
     /// The region's two nearness tests against brute force: `may_reach_triangles` must answer
     /// true wherever some triangle comes within the distance, and `near` wherever some boundary
     /// edge does (exact distances to every triangle and to every edge no other triangle shares),
-    /// for regions of 1 to 40 triangles, points inside, beside and far from them.
+    /// for regions of 1 to 99 triangles, points inside, beside and far from them.
     #[test]
     fn region_nearness_tests_never_miss_a_near_triangle_or_edge() {
         use crate::geometry::point_triangle_distance2;
@@ -1324,7 +1346,8 @@ mod tests {
                 off + rng.random_range(-3.0..3.0),
                 off + rng.random_range(-3.0..3.0),
             ];
-            let n = rng.random_range(1..40usize);
+            // Up to more than `FEW_TRIANGLES` triangles and edges (the trees).
+            let n = rng.random_range(1..100usize);
             let ring: Vec<[f64; 2]> = (0..=n)
                 .map(|k| {
                     let t = k as f64 / n as f64 * TAU * rng.random_range(0.3..1.0);

@@ -694,7 +694,7 @@ pub struct VolumeGeometry<'a> {
 
 /// Regions of at most this many triangles are not gridded by [`TriangleCells`] (on paper:R=4,
 /// about 35 per region, the grid took the pairs' search from 19M to 67M instructions).
-const FEW_TRIANGLES: usize = 64;
+pub(super) const FEW_TRIANGLES: usize = 64;
 
 /// Triangles listed by the cells of a uniform grid (compressed rows): a triangle is listed in
 /// every cell whose centre lies within `pad` plus half the cell's diagonal of it (with margins
@@ -1228,10 +1228,26 @@ type TriangleBox = GeomWithData<Rectangle<[f64; 2]>, [[f64; 2]; 3]>;
 /// An R-tree of the component's triangles in one slice, by bounding box.
 pub(super) struct TriangleIndex {
     tree: RTree<TriangleBox>,
+    /// For regions of at most [`FEW_TRIANGLES`] triangles (and then an empty tree): their
+    /// boxes and the triangles, scanned in order, which there costs less than the tree's query.
+    few: Vec<([f64; 2], [f64; 2], [[f64; 2]; 3])>,
 }
 
 impl TriangleIndex {
     pub(super) fn new(tris: &[[[f64; 2]; 3]]) -> Self {
+        if tris.len() <= FEW_TRIANGLES {
+            let few = tris
+                .iter()
+                .map(|t| {
+                    let (lo, hi) = super::graph::tri_box(t);
+                    (lo, hi, *t)
+                })
+                .collect();
+            return Self {
+                tree: RTree::new(),
+                few,
+            };
+        }
         let items = tris
             .iter()
             .map(|t| {
@@ -1241,6 +1257,7 @@ impl TriangleIndex {
             .collect();
         Self {
             tree: RTree::bulk_load(items),
+            few: Vec::new(),
         }
     }
 }
@@ -1260,7 +1277,22 @@ pub(super) fn point_near_triangles(
             return true;
         }
     }
-    let env = AABB::from_corners([p[0] - d, p[1] - d], [p[0] + d, p[1] + d]);
+    let (lo, hi) = ([p[0] - d, p[1] - d], [p[0] + d, p[1] + d]);
+    if !index.few.is_empty() {
+        // The tree's test: the triangle's box meets the query's box.
+        let found = index.few.iter().find(|(a, b, t)| {
+            a[0] <= hi[0]
+                && lo[0] <= b[0]
+                && a[1] <= hi[1]
+                && lo[1] <= b[1]
+                && point_triangle_distance2(t, p) <= d * d
+        });
+        if let Some(&(_, _, t)) = found {
+            *last = Some(t);
+        }
+        return found.is_some();
+    }
+    let env = AABB::from_corners(lo, hi);
     match index
         .tree
         .locate_in_envelope_intersecting(&env)
