@@ -383,6 +383,9 @@ impl UnionArcs {
     }
 }
 
+/// An edge's box (`lo`, `hi`) and the edge.
+type BoxedEdge = ([f64; 2], [f64; 2], [[f64; 2]; 2]);
+
 type EdgeBox = GeomWithData<Rectangle<[f64; 2]>, [[f64; 2]; 2]>;
 
 /// The boundary of a component's region in one slice: the edges of its triangles that no other
@@ -391,7 +394,7 @@ pub(super) struct RegionBoundary {
     edges: RTree<EdgeBox>,
     /// When there are at most [`FEW_TRIANGLES`] edges (and then an empty tree): the edges with
     /// their boxes, scanned in order (cheaper there than the tree).
-    few: Vec<([f64; 2], [f64; 2], [[f64; 2]; 2])>,
+    few: Vec<BoxedEdge>,
     vertices: Vec<[f64; 2]>,
     /// The largest absolute coordinate of the triangles.
     magnitude: f64,

@@ -1225,12 +1225,15 @@ struct SliceCtx<'s> {
 
 type TriangleBox = GeomWithData<Rectangle<[f64; 2]>, [[f64; 2]; 3]>;
 
-/// An R-tree of the component's triangles in one slice, by bounding box.
+/// A triangle's box (`lo`, `hi`) and the triangle.
+type BoxedTriangle = ([f64; 2], [f64; 2], [[f64; 2]; 3]);
+
+/// The component's triangles in one slice, by bounding box: an R-tree, or for a few a list.
 pub(super) struct TriangleIndex {
     tree: RTree<TriangleBox>,
     /// For regions of at most [`FEW_TRIANGLES`] triangles (and then an empty tree): their
     /// boxes and the triangles, scanned in order, which there costs less than the tree's query.
-    few: Vec<([f64; 2], [f64; 2], [[f64; 2]; 3])>,
+    few: Vec<BoxedTriangle>,
 }
 
 impl TriangleIndex {
